@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.22)
+project(twinpick VERSION 0.1.0 LANGUAGES CXX)
+
+# Build type and language level: Release with warnings unless told otherwise.
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+option(TWINPICK_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(TWINPICK_BUILD_BENCHMARKS "Build the Google Benchmark harness" ON)
+
+# Third-party packages, all from Debian 12.
+find_package(mujoco REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json REQUIRED)
+find_package(assimp REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(OpenGL REQUIRED COMPONENTS EGL OpenGL)
+find_package(CLI11 REQUIRED)
+
+# Where the binaries find mjcf/ and assets/ unless TWINPICK_DATA_DIR overrides it.
+add_compile_definitions(TWINPICK_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                        TWINPICK_VERSION="${PROJECT_VERSION}")
+
+add_subdirectory(twin)
+add_subdirectory(twin/render)
+add_subdirectory(planner)
+add_subdirectory(app)
+
+if(TWINPICK_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

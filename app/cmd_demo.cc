@@ -1,0 +1,91 @@
+// `twinpick demo`: the default scene end to end: scene -> scripted plan -> replay with physics
+// -> judge -> video + log under recordings/<run-id>/.
+#include <chrono>
+#include <iomanip>
+#include <iostream>
+
+#include "app/commands.h"
+#include "app/replay_pipeline.h"
+#include "planner/scripted/scripted_pick_place.h"
+#include "twin/cell_model.h"
+#include "twin/data_paths.h"
+#include "twin/object_catalog.h"
+
+namespace twinpick::app {
+
+// The embedded default: scenario 1 (pick and place in the middle of the reach), this seed.
+inline constexpr int kDefaultScenario = 1;
+inline constexpr std::uint64_t kDefaultSeed = 1;
+
+void RegisterDemoCommand(CLI::App& app, int& exit_code) {
+  auto* cmd = app.add_subcommand(
+      "demo",
+      "Run the default cell and scene end to end: generate the scene, plan a scripted top-down\n"
+      "pick-and-place of the target (the object with the highest centroid) from its ground-truth pose,\n"
+      "execute it in the twin with physics, judge it, and write video + log under recordings/<run-id>/.");
+  struct Flags {
+    int scenario = kDefaultScenario;
+    std::uint64_t seed = kDefaultSeed;
+    bool no_video = false;
+    std::string recordings;
+    VideoOptions video;
+  };
+  auto flags = std::make_shared<Flags>();
+  cmd->add_option("--scenario", flags->scenario, "1 centre, 2 far pick, 3 obstacles beside the rack")->capture_default_str();
+  cmd->add_option("--seed", flags->seed, "scene seed")->capture_default_str();
+  cmd->add_flag("--no-video", flags->no_video, "skip the video and keyframes (faster)");
+  cmd->add_option("--fps", flags->video.fps, "video frame rate")->capture_default_str();
+  cmd->add_option("--camera", flags->video.camera, "video camera")->capture_default_str();
+  cmd->add_option("--recordings", flags->recordings, "parent directory of the run directory (default: recordings/)");
+  cmd->callback([flags, &exit_code]() {
+    using Clock = std::chrono::steady_clock;
+    const auto t0 = Clock::now();
+    // Scene.
+    std::cerr << "twinpick demo: scenario " << flags->scenario << ", seed " << flags->seed << ": generating the scene\n";
+    const auto catalog = twin::LoadObjectCatalog(twin::AssetsDir() + "/objects/catalog.json");
+    const twin::Scene scene = twin::GenerateScene(flags->scenario, flags->seed, catalog, twin::MjcfDir());
+    const double scene_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    std::cerr << "twinpick demo: " << scene.objects.size() << " object(s); target obj_" << scene.target_object << " ("
+              << scene.objects[scene.target_object].descriptor.name << ")\n";
+
+    // Plan from the ground-truth state.
+    twin::ModelPtr model = twin::LoadSceneModel(scene, twin::MjcfDir());
+    const twin::CellIndex idx = twin::CellIndex::Resolve(*model);
+    twin::DataPtr data = twin::MakeData(*model);
+    mj_forward(model.get(), data.get());
+    const auto plan = planner::PlanScriptedPickPlace(*model, *data, idx, scene.target_object, scene.place_target_W_m);
+    if (!plan.ok) {
+      std::cout << "VERDICT: FAILED - no plan: " << plan.message << "\n";
+      exit_code = kExitTaskFailed;
+      return;
+    }
+    std::cerr << "twinpick demo: " << plan.message << "\n";
+
+    // Replay and record.
+    ReplayRequest request;
+    request.scene = scene;
+    request.plan.meta.planner = "scripted";
+    request.plan.meta.planner_version = TWINPICK_VERSION;
+    request.plan.meta.model_hash = twin::ModelHash(*model);
+    request.plan.meta.seed = scene.seed;
+    request.plan.meta.scenario = scene.scenario;
+    request.plan.meta.target_object = scene.target_object;
+    request.plan.meta.timings_s = plan.timings_s;
+    request.plan.meta.timings_s["scene_generation"] = scene_s;
+    request.plan.planned = plan.plan;
+    request.video = flags->video;
+    request.video.enabled = !flags->no_video;
+    request.recordings_dir = flags->recordings.empty() ? DefaultRecordingsDir() : flags->recordings;
+    request.label = "demo";
+    const ReplayOutcome outcome = ReplayAndRecord(request, std::cerr);
+    PrintVerdict(outcome, std::cout);
+    const double total_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    std::cout << std::fixed << std::setprecision(2) << "  wall time " << total_s << " s: scene " << scene_s
+              << ", physics " << outcome.wall_s.at("physics") << ", render " << outcome.wall_s.at("render")
+              << ", encode " << outcome.wall_s.at("encode") << ", write " << outcome.wall_s.at("write")
+              << " (simulated " << outcome.wall_s.at("sim_time") << " s)\n";
+    exit_code = outcome.log.verdict.success ? kExitOk : kExitTaskFailed;
+  });
+}
+
+}  // namespace twinpick::app

@@ -1,0 +1,17 @@
+#pragma once
+// Each subcommand registers itself on the CLI11 app; its callback stores the exit code
+// (0 ok, 1 task failed / plan rejected, 2 bad input).
+#include <CLI/CLI.hpp>
+
+namespace twinpick::app {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitTaskFailed = 1;
+inline constexpr int kExitBadInput = 2;
+
+void RegisterSceneCommand(CLI::App& app, int& exit_code);
+void RegisterReplayCommand(CLI::App& app, int& exit_code);
+void RegisterDemoCommand(CLI::App& app, int& exit_code);
+void RegisterObjectsCommand(CLI::App& app, int& exit_code);
+
+}  // namespace twinpick::app

@@ -1,0 +1,238 @@
+// The twinpick CLI end to end: the demo succeeds and records; bad input gets a clear message,
+// exit code 2 and no output; a plan for another scene is refused.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "planner/scripted/scripted_pick_place.h"
+#include "twin/cell_model.h"
+#include "twin/data_paths.h"
+#include "twin/object_catalog.h"
+#include "twin/scene.h"
+#include "twin/trajectory_log_io.h"
+
+namespace twinpick {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RunResult {
+  int exit_code = -1;
+  std::string output;  // stdout + stderr
+};
+
+// Run the twinpick binary with arguments (and an optional environment prefix).
+RunResult RunTwinpick(const std::string& args, const std::string& env = "") {
+  const std::string cmd = env + " " + TWINPICK_TWINPICK_EXE + " " + args + " 2>&1";
+  RunResult r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), pipe) != nullptr) r.output += buf.data();
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+bool DirIsEmpty(const fs::path& p) { return !fs::exists(p) || fs::is_empty(p); }
+
+class CliTest : public ::testing::Test {
+ protected:
+  // One settled scene and a valid hold plan for it, shared by the tests.
+  static void SetUpTestSuite() {
+    dir_ = fs::temp_directory_path() / ("twinpick_cli_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+    const auto catalog = twin::LoadObjectCatalog(twin::AssetsDir() + "/objects/catalog.json");
+    scene_ = twin::GenerateScene(1, 3, catalog, twin::MjcfDir());
+    twin::SaveSceneJson(scene_, (dir_ / "scene.json").string());
+    auto m = twin::LoadSceneModel(scene_, twin::MjcfDir());
+    good_.meta.model_hash = twin::ModelHash(*m);
+    good_.meta.planner = "test";
+    good_.meta.target_object = scene_.target_object;
+    for (int i = 0; i < 3; ++i) {
+      twin::TrajectoryPoint p;
+      p.t_s = 0.5 * i;
+      p.q_rad = planner::ReadyConfiguration();
+      p.q_rad[0] += 0.1 * i;
+      good_.planned.push_back(p);
+    }
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+
+  void SetUp() override {
+    recordings_ = dir_ / ("rec_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::create_directories(recordings_);
+  }
+
+  // Write a plan (as JSON text) and replay it; return the result.
+  RunResult ReplayJson(const std::string& json_text, const std::string& env = "") {
+    const fs::path plan = dir_ / "plan.json";
+    std::ofstream(plan) << json_text;
+    return RunTwinpick("replay " + plan.string() + " --scene " + (dir_ / "scene.json").string() + " --recordings " +
+                           recordings_.string(), env);
+  }
+  RunResult ReplayPlan(const twin::TrajectoryLog& log) { return ReplayJson(twin::LogToJson(log).dump()); }
+
+  static fs::path dir_;
+  static twin::Scene scene_;
+  static twin::TrajectoryLog good_;
+  fs::path recordings_;
+};
+fs::path CliTest::dir_;
+twin::Scene CliTest::scene_;
+twin::TrajectoryLog CliTest::good_;
+
+TEST_F(CliTest, VersionAndHelp) {
+  EXPECT_EQ(RunTwinpick("--version").exit_code, 0);
+  const RunResult help = RunTwinpick("--help");
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.output.find("demo"), std::string::npos);
+  EXPECT_NE(help.output.find("replay"), std::string::npos);
+  EXPECT_EQ(RunTwinpick("no-such-command").exit_code, 2);
+}
+
+TEST_F(CliTest, GoodPlanReplaysAndRecords) {
+  const RunResult r = ReplayPlan(good_);
+  // A hold plan does not place the object: the task fails (1), but the run is recorded.
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("VERDICT: FAILED"), std::string::npos) << r.output;
+  int runs = 0;
+  for (const auto& e : fs::directory_iterator(recordings_)) {
+    ++runs;
+    EXPECT_TRUE(fs::exists(e.path() / "log.json"));
+    EXPECT_TRUE(fs::exists(e.path() / "executed.csv"));
+    const twin::TrajectoryLog back = twin::ReadLogJson((e.path() / "log.json").string());
+    EXPECT_EQ(back.planned.size(), good_.planned.size());
+    EXPECT_FALSE(back.executed.empty());
+    EXPECT_TRUE(back.verdict.evaluated);
+  }
+  EXPECT_EQ(runs, 1);
+}
+
+TEST_F(CliTest, WrongJointCountIsBadInput) {
+  nlohmann::json j = twin::LogToJson(good_);
+  j["planned"][1]["q_rad"].erase(6);
+  const RunResult r = ReplayJson(j.dump());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("planned[1].q_rad"), std::string::npos) << r.output;
+  EXPECT_TRUE(DirIsEmpty(recordings_));
+}
+
+TEST_F(CliTest, NanIsBadInput) {
+  std::string text = twin::LogToJson(good_).dump();
+  nlohmann::json j = nlohmann::json::parse(text);
+  j["planned"][2]["q_rad"][3] = "NaN";
+  const RunResult r = ReplayJson(j.dump());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("planned[2].q_rad"), std::string::npos) << r.output;
+  EXPECT_TRUE(DirIsEmpty(recordings_));
+}
+
+TEST_F(CliTest, NonIncreasingTimeIsBadInput) {
+  twin::TrajectoryLog bad = good_;
+  bad.planned[2].t_s = bad.planned[1].t_s;
+  const RunResult r = ReplayPlan(bad);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("planned[2].t_s"), std::string::npos) << r.output;
+  EXPECT_TRUE(DirIsEmpty(recordings_));
+}
+
+TEST_F(CliTest, OutOfLimitPositionIsBadInput) {
+  twin::TrajectoryLog bad = good_;
+  bad.planned[1].q_rad[3] = 0.5;  // joint 4 allows [-3.0718, -0.0698] rad
+  const RunResult r = ReplayPlan(bad);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("planned[1].q_rad[3]"), std::string::npos) << r.output;
+  EXPECT_TRUE(DirIsEmpty(recordings_));
+}
+
+TEST_F(CliTest, UnknownSchemaVersionIsBadInput) {
+  nlohmann::json j = twin::LogToJson(good_);
+  j["version"] = 99;
+  const RunResult r = ReplayJson(j.dump());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("version"), std::string::npos) << r.output;
+  EXPECT_TRUE(DirIsEmpty(recordings_));
+}
+
+TEST_F(CliTest, PlanForAnotherSceneIsRefused) {
+  twin::TrajectoryLog other = good_;
+  other.meta.model_hash = "0123456789abcdef";
+  const RunResult r = ReplayPlan(other);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("meta.model_hash"), std::string::npos) << r.output;
+  EXPECT_TRUE(DirIsEmpty(recordings_));
+}
+
+TEST_F(CliTest, MissingMeshIsBadInput) {
+  std::ifstream in(dir_ / "scene.json");
+  nlohmann::json scene = nlohmann::json::parse(in);
+  scene["objects"][0]["descriptor"]["mesh"] = "/nonexistent/mesh.obj";
+  const fs::path broken = dir_ / "scene_missing_mesh.json";
+  std::ofstream(broken) << scene.dump();
+  const fs::path plan = dir_ / "plan_mm.json";
+  std::ofstream(plan) << twin::LogToJson(good_).dump();
+  const RunResult r = RunTwinpick("replay " + plan.string() + " --scene " + broken.string() + " --recordings " + recordings_.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("mesh"), std::string::npos) << r.output;
+  EXPECT_TRUE(DirIsEmpty(recordings_));
+}
+
+TEST_F(CliTest, MalformedMjcfIsBadInput) {
+  // A copy of the data directory whose cell.xml is broken.
+  const fs::path data = dir_ / "data_broken";
+  fs::create_directories(data);
+  fs::copy(twin::MjcfDir(), data / "mjcf", fs::copy_options::recursive);
+  fs::create_directory_symlink(twin::AssetsDir(), data / "assets");
+  std::ofstream(data / "mjcf" / "cell.xml", std::ios::app) << "<unclosed";
+  const RunResult r = ReplayPlan(good_);  // sanity: the good data dir still works
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  fs::remove_all(recordings_);
+  fs::create_directories(recordings_);
+  const RunResult bad = ReplayJson(twin::LogToJson(good_).dump(), "TWINPICK_DATA_DIR=" + data.string());
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("malformed MJCF"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("cell.xml"), std::string::npos) << bad.output;
+  EXPECT_TRUE(DirIsEmpty(recordings_));
+}
+
+TEST_F(CliTest, DemoSucceedsAndWritesVideoAndLog) {
+  const RunResult r = RunTwinpick("demo --recordings " + recordings_.string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("VERDICT: SUCCESS"), std::string::npos) << r.output;
+  int runs = 0;
+  for (const auto& e : fs::directory_iterator(recordings_)) {
+    ++runs;
+    EXPECT_TRUE(fs::exists(e.path() / "log.json"));
+    EXPECT_TRUE(fs::exists(e.path() / "video.mp4"));
+    EXPECT_GT(fs::file_size(e.path() / "video.mp4"), 10000u);
+    EXPECT_TRUE(fs::exists(e.path() / "keyframes" / "1_grasp.png"));
+    const twin::TrajectoryLog back = twin::ReadLogJson((e.path() / "log.json").string());
+    EXPECT_TRUE(back.verdict.success) << back.verdict.reason;
+    EXPECT_EQ(back.meta.planner, "scripted");
+  }
+  EXPECT_EQ(runs, 1);
+}
+
+TEST_F(CliTest, SceneCommandWritesImagesAndRejectsBadScenario) {
+  const fs::path out = dir_ / "scene_out";
+  const RunResult r = RunTwinpick("scene --scenario 2 --seed 5 --out " + out.string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  for (const char* f : {"scene.json", "cam_pick_rgb.png", "cam_pick_depth_m.tiff", "cam_pick_mask.png", "cam_pick_camera.json"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  const fs::path out_bad = dir_ / "scene_bad";
+  const RunResult bad = RunTwinpick("scene --scenario 7 --seed 5 --out " + out_bad.string());
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--scenario"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(out_bad));
+}
+
+}  // namespace
+}  // namespace twinpick

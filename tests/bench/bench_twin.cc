@@ -1,0 +1,97 @@
+// Benchmarks of the twin: physics step of the cell with 5 objects, replay real-time factor
+// (scripted pick-and-place, no video), and replay with 640x480 video at 30 fps.
+// Figures: docs/benchmarks.md.  Run: build/tests/twinpick_bench --benchmark_filter=Twin
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <filesystem>
+
+#include "app/run_recorder.h"
+#include "planner/scripted/scripted_pick_place.h"
+#include "twin/cell_model.h"
+#include "twin/data_paths.h"
+#include "twin/executor.h"
+#include "twin/gravity_compensation.h"
+#include "twin/object_catalog.h"
+#include "twin/scene.h"
+
+namespace twinpick {
+namespace {
+
+// The scene of a benchmark: scenario 1 with exactly `objects` objects.
+twin::Scene BenchScene(int objects, std::uint64_t seed) {
+  static const auto catalog = twin::LoadObjectCatalog(twin::AssetsDir() + "/objects/catalog.json");
+  twin::SceneOptions o;
+  o.min_objects = objects;
+  o.max_objects = objects;
+  return twin::GenerateScene(1, seed, catalog, twin::MjcfDir(), o);
+}
+
+void BM_TwinPhysicsStep5Objects(benchmark::State& state) {
+  const twin::Scene scene = BenchScene(5, 11);
+  auto m = twin::LoadSceneModel(scene, twin::MjcfDir());
+  auto d = twin::MakeData(*m);
+  const auto idx = twin::CellIndex::Resolve(*m);
+  const auto q = planner::ReadyConfiguration();
+  for (int j = 0; j < 7; ++j) {
+    d->qpos[idx.arm_qpos[j]] = q[j];
+    d->ctrl[idx.arm_actuator[j]] = q[j];
+  }
+  mj_forward(m.get(), d.get());
+  // One physics step as the executor takes it: step1, gravity feed-forward, step2.
+  for (auto _ : state) {
+    mj_step1(m.get(), d.get());
+    twin::ApplyArmGravityCompensation(*m, *d, idx);
+    mj_step2(m.get(), d.get());
+  }
+  state.counters["nv"] = m->nv;
+  state.counters["ncon"] = d->ncon;
+}
+BENCHMARK(BM_TwinPhysicsStep5Objects)->Unit(benchmark::kMicrosecond);
+
+// Replay of the scripted pick-and-place; real-time factor = simulated s / wall s.
+void ReplayBench(benchmark::State& state, bool video) {
+  const twin::Scene scene = BenchScene(3, 1);
+  auto m = twin::LoadSceneModel(scene, twin::MjcfDir());
+  const auto idx = twin::CellIndex::Resolve(*m);
+  auto d0 = twin::MakeData(*m);
+  mj_forward(m.get(), d0.get());
+  const auto plan = planner::PlanScriptedPickPlace(*m, *d0, idx, scene.target_object, scene.place_target_W_m);
+  if (!plan.ok) {
+    state.SkipWithError(plan.message.c_str());
+    return;
+  }
+  double sim_s = 0.0, wall_s = 0.0;
+  for (auto _ : state) {
+    auto d = twin::MakeData(*m);
+    mj_forward(m.get(), d.get());
+    const auto t0 = std::chrono::steady_clock::now();
+    twin::ExecutionResult r;
+    if (video) {
+      app::VideoOptions vo;
+      vo.enabled = true;
+      const std::string dir = "/tmp/twinpick_bench_video";
+      std::filesystem::create_directories(dir);
+      app::RunRecorder rec(*m, vo, dir + "/video.mp4", dir);
+      r = twin::ExecuteTrajectory(*m, *d, idx, plan.plan, twin::ExecutorOptions{},
+                                  [&rec](const mjData& dd) { rec.AddFrame(dd); }, 1.0 / vo.fps);
+      rec.Finish();
+      state.counters["render_s"] = rec.render_wall_s();
+      state.counters["encode_s"] = rec.encode_wall_s();
+    } else {
+      r = twin::ExecuteTrajectory(*m, *d, idx, plan.plan, twin::ExecutorOptions{});
+    }
+    wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    sim_s += r.sim_time_s;
+    state.counters["physics_s"] = r.physics_wall_s;
+  }
+  state.counters["realtime_factor"] = sim_s / wall_s;
+  state.counters["sim_s"] = sim_s / static_cast<double>(state.iterations());
+}
+void BM_TwinReplayNoVideo(benchmark::State& state) { ReplayBench(state, false); }
+void BM_TwinReplayVideo640x480at30fps(benchmark::State& state) { ReplayBench(state, true); }
+BENCHMARK(BM_TwinReplayNoVideo)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_TwinReplayVideo640x480at30fps)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+}  // namespace
+}  // namespace twinpick

@@ -1,0 +1,54 @@
+#pragma once
+// The executor: runs a timed joint trajectory in the twin at the physics rate, through the
+// arm's PD position servos plus gravity feed-forward and the real gripper linkage and contacts.
+// Nothing is welded or attached: the object moves only by contact forces.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "twin/cell_model.h"
+#include "twin/trajectory.h"
+#include "twin/trajectory_log.h"
+
+namespace twinpick::twin {
+
+struct ExecutorOptions {
+  double log_rate_hz = 50.0;      // executed samples per second of simulated time, (0, 1000]
+  double hold_after_s = 1.5;      // keep holding the last knot this long, so the object settles
+  double joint_limit_tolerance_rad = 0.01;  // beyond the range by more than this counts as a violation
+  // Throws InputError("executor options", field, ...) when a value is out of range.
+  void Validate() const;
+};
+
+// Called at the frame rate with the current state (e.g. to render a video frame).
+using FrameCallback = std::function<void(const mjData& d)>;
+
+struct ExecutionResult {
+  std::vector<ExecutedSample> samples;
+  std::vector<ContactEvent> contacts;   // body-pair touch begin/end events
+  int joint_limit_violations = 0;       // (joint, excursion) events beyond the tolerance
+  int contact_buffer_overflows = 0;     // mjWARN_CONTACTFULL count
+  int constraint_buffer_overflows = 0;  // mjWARN_CNSTRFULL count
+  bool diverged = false;                // bad qacc/qpos (simulation blew up)
+  double sim_time_s = 0.0;
+  double physics_wall_s = 0.0;          // wall time in mj_step1/mj_step2 and control
+  double callback_wall_s = 0.0;         // wall time spent in the frame callback
+  long steps = 0;
+};
+
+// The arm's joint target at time t: linear between knots, held before the first and after
+// the last. The gripper command is that of the latest knot with t_i <= t.
+TrajectoryPoint SampleTrajectory(const JointTrajectory& plan, double t_s);
+
+// Run the plan from d's current object state: the arm is first put at the plan's first knot
+// (at rest, gripper open as commanded), then driven for the plan's duration + hold_after_s.
+// frame_period_s <= 0 disables the callback.
+ExecutionResult ExecuteTrajectory(const mjModel& m, mjData& d, const CellIndex& idx,
+                                  const JointTrajectory& plan, const ExecutorOptions& options,
+                                  const FrameCallback& on_frame = nullptr,
+                                  double frame_period_s = 0.0);
+
+// Body names of every touching body pair in d's contact list (dist <= 0), "a|b" sorted.
+std::vector<std::string> TouchingBodyPairs(const mjModel& m, const mjData& d);
+
+}  // namespace twinpick::twin

@@ -1,0 +1,42 @@
+#pragma once
+// Object descriptors and the catalog of shipped objects (assets/objects/catalog.json).
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace twinpick::twin {
+
+// A small descriptor that lets any OBJ/STL/PLY mesh join a scene.
+struct ObjectDescriptor {
+  std::string name;             // unique, [A-Za-z0-9_-]
+  std::string category;         // bottle, can, box, jar, mug, cup, ... ("user" for imported)
+  std::string mesh_path;        // OBJ/STL/PLY, absolute or relative to the descriptor's folder
+  double scale = 1.0;           // mesh units -> metres
+  double mass_kg = 0.2;         // (0, 5]
+  double friction = 0.8;        // sliding friction (0, 2]
+  Eigen::Vector3d upright_axis_O = Eigen::Vector3d::UnitZ();  // unit, in the object frame
+};
+
+// A triangle mesh in the object frame [m] (after scale).
+struct TriangleMesh {
+  std::vector<Eigen::Vector3d> vertices_m;
+  std::vector<Eigen::Vector3i> faces;
+};
+
+struct ObjectCatalog {
+  std::vector<ObjectDescriptor> train;  // >= 40 training shapes
+  std::vector<ObjectDescriptor> eval;   // >= 14 held-out evaluation shapes
+};
+
+// Read assets/objects/catalog.json (mesh paths resolved against its folder). Throws InputError.
+ObjectCatalog LoadObjectCatalog(const std::string& catalog_path);
+
+// Load a mesh through assimp and apply the descriptor's scale. Throws InputError naming the
+// file when it is missing or unreadable.
+TriangleMesh LoadObjectMesh(const ObjectDescriptor& descriptor);
+
+// Read a single-object descriptor JSON {mesh, scale, mass_kg, friction, upright_axis}.
+ObjectDescriptor LoadObjectDescriptor(const std::string& path);
+
+}  // namespace twinpick::twin

@@ -1,0 +1,104 @@
+#include "twin/scene.h"
+
+#include <cstdio>
+#include <string>
+
+#include "twin/cell_model.h"
+#include "twin/cell_names.h"
+#include "twin/scene_mjcf.h"
+
+namespace twinpick::twin {
+namespace {
+
+// Distinct, saturated object colours (RGB), cycled by object index.
+constexpr double kPalette[][3] = {{0.90, 0.25, 0.20}, {0.20, 0.65, 0.30}, {0.95, 0.75, 0.15},
+                                  {0.55, 0.30, 0.80}, {0.10, 0.70, 0.80}, {0.95, 0.50, 0.10},
+                                  {0.85, 0.35, 0.60}, {0.50, 0.75, 0.20}};
+constexpr int kPaletteSize = sizeof(kPalette) / sizeof(kPalette[0]);
+
+std::string Num(double x) {
+  char buf[40];
+  std::snprintf(buf, sizeof(buf), "%.17g", x);
+  return buf;
+}
+
+std::string Vec(std::initializer_list<double> xs) {
+  std::string s;
+  for (double x : xs) s += (s.empty() ? "" : " ") + Num(x);
+  return s;
+}
+
+// <mesh> with inline vertices (9 significant digits) and faces.
+std::string MeshAsset(const std::string& name, const TriangleMesh& mesh) {
+  std::string xml = "    <mesh name=\"" + name + "\" vertex=\"";
+  char buf[96];
+  for (size_t i = 0; i < mesh.vertices_m.size(); ++i) {
+    const auto& v = mesh.vertices_m[i];
+    std::snprintf(buf, sizeof(buf), "%s%.9g %.9g %.9g", i ? " " : "", v.x(), v.y(), v.z());
+    xml += buf;
+  }
+  xml += "\" face=\"";
+  for (size_t i = 0; i < mesh.faces.size(); ++i) {
+    const auto& f = mesh.faces[i];
+    std::snprintf(buf, sizeof(buf), "%s%d %d %d", i ? " " : "", f[0], f[1], f[2]);
+    xml += buf;
+  }
+  return xml + "\"/>\n";
+}
+
+}  // namespace
+
+std::vector<TriangleMesh> LoadSceneMeshes(const Scene& scene) {
+  std::vector<TriangleMesh> meshes;
+  for (const auto& o : scene.objects) meshes.push_back(LoadObjectMesh(o.descriptor));
+  return meshes;
+}
+
+std::string SceneToMjcfWithMeshes(const Scene& scene, const std::vector<TriangleMesh>& meshes_O) {
+  std::string assets = "  <asset>\n", bodies = "  <worldbody>\n";
+  // Objects: one free body with one mesh geom each, placed at its scene pose.
+  for (size_t i = 0; i < scene.objects.size(); ++i) {
+    const SceneObject& o = scene.objects[i];
+    const std::string body = names::kObjectBodyPrefix + std::to_string(i);
+    assets += MeshAsset(body + "_mesh", meshes_O.at(i));
+    const auto& c = kPalette[i % kPaletteSize];
+    const Eigen::Quaterniond& q = o.R_WO;
+    bodies += "    <body name=\"" + body + "\" pos=\"" + Vec({o.p_WO_m.x(), o.p_WO_m.y(), o.p_WO_m.z()}) +
+              "\" quat=\"" + Vec({q.w(), q.x(), q.y(), q.z()}) + "\">\n" +
+              "      <freejoint name=\"" + body + "_joint\"/>\n" +
+              "      <geom name=\"" + body + "_geom\" type=\"mesh\" mesh=\"" + body + "_mesh\" mass=\"" +
+              Num(o.descriptor.mass_kg) + "\" friction=\"" + Num(o.descriptor.friction) +
+              " 0.005 0.0001\" condim=\"4\" rgba=\"" + Vec({c[0], c[1], c[2], 1.0}) + "\"/>\n" +
+              "    </body>\n";
+  }
+  // Obstacles: static boxes.
+  for (size_t i = 0; i < scene.obstacles.size(); ++i) {
+    const Obstacle& b = scene.obstacles[i];
+    const std::string body = names::kObstacleBodyPrefix + std::to_string(i);
+    bodies += "    <body name=\"" + body + "\" pos=\"" + Vec({b.p_W_m.x(), b.p_W_m.y(), b.p_W_m.z()}) +
+              "\">\n      <geom name=\"" + body + "_geom\" type=\"box\" size=\"" +
+              Vec({b.half_size_m.x(), b.half_size_m.y(), b.half_size_m.z()}) +
+              "\" rgba=\"0.45 0.45 0.48 1\" friction=\"0.8 0.005 0.0001\"/>\n    </body>\n";
+  }
+  // Multi-point convex collision: flat bases rest on several contacts instead of one wobbly
+  // point (MuJoCo 2.2.2 experimental flag; other option values are left as the cell sets them).
+  std::string xml = "  <option><flag multiccd=\"enable\"/></option>\n";
+  if (!scene.objects.empty()) xml += assets + "  </asset>\n";
+  return xml + bodies + "  </worldbody>\n";
+}
+
+std::string SceneToMjcf(const Scene& scene) {
+  return SceneToMjcfWithMeshes(scene, LoadSceneMeshes(scene));
+}
+
+ModelPtr LoadSceneModelWithMeshes(const Scene& scene, const std::vector<TriangleMesh>& meshes_O,
+                                  const std::string& mjcf_dir) {
+  // The bodies carry the poses, so each free joint's qpos0 is the object's scene pose.
+  return LoadCellModel(mjcf_dir, SceneToMjcfWithMeshes(scene, meshes_O));
+}
+
+ModelPtr LoadSceneModel(const Scene& scene, const std::string& mjcf_dir) {
+  return LoadSceneModelWithMeshes(scene, LoadSceneMeshes(scene), mjcf_dir);
+}
+
+}  // namespace twinpick::twin

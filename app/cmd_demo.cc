@@ -18,8 +18,8 @@ inline constexpr int kDefaultScenario = 1;
 inline constexpr std::uint64_t kDefaultSeed = 1;
 
 void RegisterDemoCommand(CLI::App& app, int& exit_code) {
-  auto* cmd = app.add_subcommand(
-      "demo",
+  auto* cmd = app.add_subcommand("demo", "Default cell and scene end to end: scene -> plan -> physics -> verdict -> video + log");
+  cmd->footer(
       "Run the default cell and scene end to end: generate the scene, plan a scripted top-down\n"
       "pick-and-place of the target (the object with the highest centroid) from its ground-truth pose,\n"
       "execute it in the twin with physics, judge it, and write video + log under recordings/<run-id>/.");

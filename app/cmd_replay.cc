@@ -8,8 +8,8 @@
 namespace twinpick::app {
 
 void RegisterReplayCommand(CLI::App& app, int& exit_code) {
-  auto* cmd = app.add_subcommand(
-      "replay",
+  auto* cmd = app.add_subcommand("replay", "Execute a plan file in the twin, judge it, record log + video");
+  cmd->footer(
       "Execute a plan (trajectory-log JSON, see docs/log_schema.md) in the twin with full physics,\n"
       "judge the outcome, and write recordings/<run-id>/{log.json, executed.csv, planned.csv, scene.json,\n"
       "video.mp4, keyframes/}. Exit 0: success, 1: task failed, 2: bad input (nothing written).");

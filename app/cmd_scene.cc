@@ -54,8 +54,8 @@ void WriteImage(const std::string& path, const cv::Mat& image) {
 }  // namespace
 
 void RegisterSceneCommand(CLI::App& app, int& exit_code) {
-  auto* cmd = app.add_subcommand(
-      "scene",
+  auto* cmd = app.add_subcommand("scene", "Generate a settled scene and its RGB / depth / mask images");
+  cmd->footer(
       "Generate a scene (deterministic from --scenario and --seed), settle it with physics, and write\n"
       "DIR/scene.json plus, for cam_pick and cam_rack: <cam>_rgb.png, <cam>_depth_m.tiff (float metres),\n"
       "<cam>_depth_mm.png (uint16 mm), <cam>_mask.png (uint16 object labels) and <cam>_camera.json\n"

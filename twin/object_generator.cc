@@ -223,7 +223,7 @@ GeneratedObject GenerateObject(const std::string& category, int index, bool eval
   if (!IsClosedOriented(o.mesh))
     throw std::logic_error("generated mesh is not closed: " + category);
   const Eigen::AlignedBox3d box = o.mesh.vertices_m.empty() ? Eigen::AlignedBox3d() : MeshBounds(o.mesh);
-  o.size_m = box.sizes();
+  o.size_m = (box.sizes() * 1e6).array().round() / 1e6;  // the OBJ files' micrometre precision
   // Mass from the family density, kept inside the catalog's range.
   const double mass = family.density_kg_m3 * MeshVolume(o.mesh);
   char name[96];

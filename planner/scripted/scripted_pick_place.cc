@@ -179,7 +179,8 @@ ScriptedPlanResult PlanScriptedPickPlace(const mjModel& m, const mjData& d, cons
   segs.push_back({retreat, 0.0, 0.0});
   segs.push_back({{retreat.back(), q_ready}, 0.0, 0.0});
 
-  // Durations: the slower of the joint-speed and TCP-speed bounds (quintic peak = 1.875 x mean).
+  // Durations: the joint-speed bound, and on straight segments the TCP-speed bound too
+  // (a quintic's peak speed is 1.875 x its mean).
   for (auto& s : segs) {
     if (s.waypoints.size() < 2) continue;
     double joint_path = 0.0;
@@ -190,7 +191,9 @@ ScriptedPlanResult PlanScriptedPickPlace(const mjModel& m, const mjData& d, cons
     }
     const double tcp_path = (TcpPose(m, *scratch, idx, s.waypoints.back()).translation() -
                              TcpPose(m, *scratch, idx, s.waypoints.front()).translation()).norm();
-    s.duration_s = std::max({0.5, 1.875 * joint_path / options.joint_speed_rad_s, 1.875 * tcp_path / options.tcp_speed_m_s});
+    const bool straight = s.waypoints.size() > 2;  // Cartesian segment (transfers have 2 waypoints)
+    s.duration_s = std::max({0.5, 1.875 * joint_path / options.joint_speed_rad_s,
+                             straight ? 1.875 * tcp_path / options.tcp_speed_m_s : 0.0});
   }
 
   // Knots: each segment sampled at the knot period along its waypoints with quintic timing.

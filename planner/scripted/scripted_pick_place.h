@@ -14,8 +14,8 @@
 namespace twinpick::planner {
 
 struct ScriptedPlanOptions {
-  double joint_speed_rad_s = 0.8;     // peak joint speed of the time scaling
-  double tcp_speed_m_s = 0.10;        // peak TCP speed on the straight segments
+  double joint_speed_rad_s = 1.0;     // peak joint speed of the time scaling
+  double tcp_speed_m_s = 0.15;        // peak TCP speed on the straight segments
   double cartesian_step_m = 0.005;    // IK waypoint spacing on straight segments
   double knot_period_s = 0.02;        // output knot spacing
   double pregrasp_height_m = 0.15;    // approach from this far above the grasp

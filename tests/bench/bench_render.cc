@@ -51,7 +51,7 @@ void BM_RenderRgbOverview(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(cell.renderer->RenderRgb(*cell.data, view).data);
   state.SetLabel(cell.renderer->GlDescription());
 }
-BENCHMARK(BM_RenderRgbOverview)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderRgbOverview)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_RenderRgbOverviewMsaa4(benchmark::State& state) {
   Cell& cell = SharedCell();
@@ -59,21 +59,21 @@ void BM_RenderRgbOverviewMsaa4(benchmark::State& state) {
   const CameraView view = CameraView::Fixed(*cell.model, twin::names::kOverviewCamera);
   for (auto _ : state) benchmark::DoNotOptimize(renderer.RenderRgb(*cell.data, view).data);
 }
-BENCHMARK(BM_RenderRgbOverviewMsaa4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderRgbOverviewMsaa4)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_RenderDepthPick(benchmark::State& state) {
   Cell& cell = SharedCell();
   const CameraView view = CameraView::Fixed(*cell.model, twin::names::kPickCamera);
   for (auto _ : state) benchmark::DoNotOptimize(cell.renderer->RenderDepth(*cell.data, view).data);
 }
-BENCHMARK(BM_RenderDepthPick)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderDepthPick)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_RenderSegmentationPick(benchmark::State& state) {
   Cell& cell = SharedCell();
   const CameraView view = CameraView::Fixed(*cell.model, twin::names::kPickCamera);
   for (auto _ : state) benchmark::DoNotOptimize(cell.renderer->RenderSegmentation(*cell.data, view).data);
 }
-BENCHMARK(BM_RenderSegmentationPick)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderSegmentationPick)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_RenderSensorFramePick(benchmark::State& state) {
   Cell& cell = SharedCell();
@@ -82,7 +82,7 @@ void BM_RenderSensorFramePick(benchmark::State& state) {
     benchmark::DoNotOptimize(frame.depth_m.data);
   }
 }
-BENCHMARK(BM_RenderSensorFramePick)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderSensorFramePick)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Encode one 640x480 frame; frames cycle through 30 overview renders from a moving free camera.
 void BM_RenderEncodeFrame(benchmark::State& state, const std::string& codec) {
@@ -101,8 +101,8 @@ void BM_RenderEncodeFrame(benchmark::State& state, const std::string& codec) {
   std::filesystem::remove(path);
   state.SetLabel(writer.Codec());
 }
-BENCHMARK_CAPTURE(BM_RenderEncodeFrame, mp4v, std::string("mp4v"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_RenderEncodeFrame, avc1, std::string("avc1"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_RenderEncodeFrame, mp4v, std::string("mp4v"))->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_RenderEncodeFrame, avc1, std::string("avc1"))->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace twinpick::render

@@ -138,14 +138,20 @@ TransferResult PickAndSwing(double mass_kg) {
     slip_m = std::max(slip_m, std::hypot(now[0] - ref[0], now[1] - ref[1], now[2] - ref[2]));
     tcp_path.push_back(sim.TcpPos());
   };
-  // Lift 20 cm (0.6 s), 30 cm sideways (0.7 s), back 30 cm (0.7 s), hold 0.5 s.
+  auto hold_watching = [&](double duration_s) {
+    for (int i = 0; i < static_cast<int>(duration_s / m.opt.timestep); ++i) {
+      sim.Step();
+      watch();
+    }
+  };
+  // Lift 20 cm (0.6 s), 30 cm sideways (0.6 s), back 30 cm (0.6 s), short rests between;
+  // minimum-jerk peaks 3.2 and 4.8 m/s^2.
   EXPECT_TRUE(sim.MoveTcpLinear({0.5, 0, 0.28}, R, 0.6, watch));
-  EXPECT_TRUE(sim.MoveTcpLinear({0.5, 0.3, 0.28}, R, 0.7, watch));
-  EXPECT_TRUE(sim.MoveTcpLinear({0.5, 0.0, 0.28}, R, 0.7, watch));
-  for (int i = 0; i < 250; ++i) {
-    sim.Step();
-    watch();
-  }
+  hold_watching(0.2);
+  EXPECT_TRUE(sim.MoveTcpLinear({0.5, 0.3, 0.28}, R, 0.6, watch));
+  hold_watching(0.2);
+  EXPECT_TRUE(sim.MoveTcpLinear({0.5, 0.0, 0.28}, R, 0.6, watch));
+  hold_watching(0.5);
   // Peak TCP acceleration from second differences over 20 ms.
   const int h = 10;
   const double dt = m.opt.timestep;
@@ -174,7 +180,7 @@ TEST_P(GripperHold, HoldsCylinderThroughLiftAndSwing) {
   RecordProperty("slip_mm", std::to_string(r.slip_m * 1e3));
   RecordProperty("peak_accel_mps2", std::to_string(r.peak_accel_mps2));
   // The move is Panda-like (a few m/s^2 at the TCP) ...
-  EXPECT_GT(r.peak_accel_mps2, 1.5);
+  EXPECT_GT(r.peak_accel_mps2, 3.0);
   EXPECT_LT(r.peak_accel_mps2, 10.0);
   // ... the grip force realistic, and the cylinder held with little slip.
   EXPECT_GT(r.pad_force_n, 20.0);

@@ -1,6 +1,11 @@
 // The robot model's basic health: clean compile, the ready keyframe, holding the pose, stable steps.
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -18,6 +23,28 @@ bool AnyWarning(const mjData& d) {
   for (int i = 0; i < mjNWARNING; ++i)
     if (d.warning[i].number > 0) return true;
   return false;
+}
+
+TEST(RobotModel, CellCompilesWithoutWarnings) {
+  // Compile mjcf/cell.xml from a VFS holding every mjcf/*.xml and read MuJoCo's message buffer.
+  auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
+  for (const auto& entry : std::filesystem::directory_iterator(MjcfDir())) {
+    if (entry.path().extension() != ".xml") continue;
+    std::ifstream in(entry.path(), std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string text = ss.str();
+    const std::string name = entry.path().filename().string();
+    ASSERT_EQ(mj_makeEmptyFileVFS(vfs.get(), name.c_str(), static_cast<int>(text.size())), 0);
+    std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), name.c_str())], text.data(), text.size());
+  }
+  char message[1000] = "";
+  mjModel* m = mj_loadXML("cell.xml", vfs.get(), message, sizeof(message));
+  EXPECT_NE(m, nullptr) << message;
+  EXPECT_STREQ(message, "");
+  if (m != nullptr) mj_deleteModel(m);
+  mj_deleteVFS(vfs.get());
 }
 
 TEST(RobotModel, ReadyKeyframeMatchesSetReadyPoseAndIsContactFree) {
@@ -88,6 +115,8 @@ TEST(RobotModel, HoldsReadyPoseUnderGravityWithCompensation) {
   const double sag_m = p0[2] - p1[2];
   const double drift_m = std::hypot(p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]);
   RecordProperty("tcp_sag_um", std::to_string(sag_m * 1e6));
+  std::printf("ready pose with gravity compensation, 2 s: TCP sag %.1f um, drift %.1f um\n", sag_m * 1e6,
+              drift_m * 1e6);
   EXPECT_LT(std::abs(sag_m), 1e-3);
   EXPECT_LT(drift_m, 1e-3);
   EXPECT_FALSE(AnyWarning(*sim.data));
@@ -118,7 +147,9 @@ TEST(RobotModel, StepsStablyThroughAFastSweep) {
   // The gripper loops stay closed: equality violation below 0.5 mm.
   mj_forward(sim.model.get(), sim.data.get());
   for (int i = 0; i < sim.data->nefc; ++i) {
-    if (sim.data->efc_type[i] == mjCNSTR_EQUALITY) EXPECT_LT(std::abs(sim.data->efc_pos[i]), 5e-4);
+    if (sim.data->efc_type[i] == mjCNSTR_EQUALITY) {
+      EXPECT_LT(std::abs(sim.data->efc_pos[i]), 5e-4);
+    }
   }
 }
 

@@ -6,7 +6,7 @@
 
   <!-- Solver settings for stable grasps (FACTS §2): elliptic cone, impratio 10, implicit, 2 ms. -->
   <option timestep="0.002" integrator="implicit" cone="elliptic" impratio="10" solver="Newton"
-          iterations="100" tolerance="1e-10"/>
+          iterations="50" tolerance="1e-6"/>
   <!-- Fixed contact/constraint buffers sized for clutter; overflows are reported as failures. -->
   <size nconmax="400" njmax="2000" nstack="2000000"/>
 

@@ -6,9 +6,11 @@ function(twinpick_test_folder folder)
   if(sources)
     add_executable(twinpick_tests_${folder} ${sources})
     target_link_libraries(twinpick_tests_${folder} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
-    target_compile_definitions(twinpick_tests_${folder} PRIVATE
-        TWINPICK_TWINPICK_EXE="$<TARGET_FILE:twinpick>")
-    add_dependencies(twinpick_tests_${folder} twinpick)
+    if(folder STREQUAL "app")
+      # The CLI tests run the real program.
+      target_compile_definitions(twinpick_tests_${folder} PRIVATE TWINPICK_TWINPICK_EXE="$<TARGET_FILE:twinpick>")
+      add_dependencies(twinpick_tests_${folder} twinpick)
+    endif()
     gtest_discover_tests(twinpick_tests_${folder} DISCOVERY_TIMEOUT 60
                          PROPERTIES TIMEOUT 600 LABELS ${folder})
   endif()

@@ -63,6 +63,18 @@ ModelPtr LoadSceneModel(const Scene& scene, const std::string& mjcf_dir);
 Scene GenerateScene(int scenario, std::uint64_t seed, const ObjectCatalog& catalog,
                     const std::string& mjcf_dir, const SceneOptions& options = {});
 
+// What one GenerateScene call did (for reports and measurements).
+struct SceneGenerationReport {
+  int attempts = 0;          // candidate scenes tried (1 = the first was accepted)
+  int settle_steps = 0;      // physics steps of the accepted scene's settle
+  double settle_sim_s = 0.0; // simulated settle time of the accepted scene [s]
+};
+
+// GenerateScene that also fills *report (when not null).
+Scene GenerateScene(int scenario, std::uint64_t seed, const ObjectCatalog& catalog,
+                    const std::string& mjcf_dir, const SceneOptions& options,
+                    SceneGenerationReport* report);
+
 // JSON round trip (schema "twinpick.scene", version 1). Load throws InputError naming the
 // file and field on bad input (unknown version, missing mesh, out-of-range values).
 void SaveSceneJson(const Scene& scene, const std::string& path);  // atomic write

@@ -106,6 +106,12 @@ std::vector<Obstacle> ScenarioObstacles(int scenario) {
 
 Scene GenerateScene(int scenario, std::uint64_t seed, const ObjectCatalog& catalog,
                     const std::string& mjcf_dir, const SceneOptions& options) {
+  return GenerateScene(scenario, seed, catalog, mjcf_dir, options, nullptr);
+}
+
+Scene GenerateScene(int scenario, std::uint64_t seed, const ObjectCatalog& catalog,
+                    const std::string& mjcf_dir, const SceneOptions& options,
+                    SceneGenerationReport* report) {
   CheckScenario(scenario);
   CheckOptions(options);
   const std::vector<ObjectDescriptor>& pool = options.object_set == "train" ? catalog.train : catalog.eval;
@@ -180,6 +186,11 @@ Scene GenerateScene(int scenario, std::uint64_t seed, const ObjectCatalog& catal
     for (size_t i = 1; i < scene.objects.size(); ++i)
       if (rest.p_WCom_m[i].z() > rest.p_WCom_m[scene.target_object].z()) scene.target_object = static_cast<int>(i);
     scene.place_target_W_m = StaticSitePosition_W_m(*model, names::kRackPlaceSite, mjcf_dir);
+    if (report != nullptr) {
+      report->attempts = attempt + 1;
+      report->settle_steps = rest.steps;
+      report->settle_sim_s = rest.steps * model->opt.timestep;
+    }
     return scene;
   }
   throw std::runtime_error("GenerateScene: no valid scene after " + std::to_string(kMaxAttempts) +

@@ -174,7 +174,7 @@ TEST_F(CliTest, PlanForAnotherSceneIsRefused) {
 TEST_F(CliTest, MissingMeshIsBadInput) {
   std::ifstream in(dir_ / "scene.json");
   nlohmann::json scene = nlohmann::json::parse(in);
-  scene["objects"][0]["descriptor"]["mesh"] = "/nonexistent/mesh.obj";
+  scene["objects"][0]["mesh"] = "/nonexistent/mesh.obj";
   const fs::path broken = dir_ / "scene_missing_mesh.json";
   std::ofstream(broken) << scene.dump();
   const fs::path plan = dir_ / "plan_mm.json";

@@ -80,9 +80,8 @@ std::string SceneToMjcfWithMeshes(const Scene& scene, const std::vector<Triangle
               Vec({b.half_size_m.x(), b.half_size_m.y(), b.half_size_m.z()}) +
               "\" rgba=\"0.45 0.45 0.48 1\" friction=\"0.8 0.005 0.0001\"/>\n    </body>\n";
   }
-  // Multi-point convex collision: flat bases rest on several contacts instead of one wobbly
-  // point (MuJoCo 2.2.2 experimental flag; other option values are left as the cell sets them).
-  std::string xml = "  <option><flag multiccd=\"enable\"/></option>\n";
+  // (Multi-point convex collision, which lets flat bases rest, is enabled in mjcf/cell.xml.)
+  std::string xml;
   if (!scene.objects.empty()) xml += assets + "  </asset>\n";
   return xml + bodies + "  </worldbody>\n";
 }

@@ -10,6 +10,7 @@
 #include "twin/atomic_file.h"
 #include "twin/cell_model.h"
 #include "twin/data_paths.h"
+#include "twin/gripper_state.h"
 #include "twin/input_error.h"
 #include "twin/object_catalog.h"
 #include "twin/render/offscreen_renderer.h"
@@ -82,7 +83,7 @@ void RegisterSceneCommand(CLI::App& app, int& exit_code) {
     const twin::Scene scene = twin::GenerateScene(flags->scenario, flags->seed, catalog, twin::MjcfDir(), flags->options);
     twin::ModelPtr model = twin::LoadSceneModel(scene, twin::MjcfDir());
     twin::DataPtr data = twin::MakeData(*model);
-    mj_forward(model.get(), data.get());
+    twin::SetReadyPose(*model, *data, twin::CellIndex::Resolve(*model));  // arm out of the cameras' way
 
     // Everything goes into a partial folder first, then moves into --out.
     const fs::path out_dir(flags->out);

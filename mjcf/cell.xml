@@ -55,8 +55,8 @@
     <body name="rack_view_target" pos="0.40 -0.40 0.15"/>
     <camera name="cam_rack" pos="0.85 -0.75 0.35" mode="targetbody" target="rack_view_target" fovy="47.9276"/>
     <!-- Overview camera for the review video. -->
-    <body name="overview_target" pos="0.45 -0.05 0.20"/>
-    <camera name="cam_overview" pos="1.55 0.85 0.95" mode="targetbody" target="overview_target" fovy="45"/>
+    <body name="overview_target" pos="0.40 -0.10 0.25"/>
+    <camera name="cam_overview" pos="1.45 0.70 1.00" mode="targetbody" target="overview_target" fovy="50"/>
   </worldbody>
 
   <!-- The robot: Panda base at the world origin, 2F-85 on its flange (defaults, bodies, actuators). -->

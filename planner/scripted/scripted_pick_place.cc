@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 
 #include "planner/scripted/tcp_ik.h"
+#include "twin/gripper_state.h"
 #include "twin/input_error.h"
 
 namespace twinpick::planner {
@@ -82,9 +83,7 @@ void ScriptedPlanOptions::Validate() const {
   positive(max_object_width_m, "max_object_width_m");
 }
 
-std::array<double, 7> ReadyConfiguration() {
-  return {0.0, -M_PI / 4, 0.0, -3 * M_PI / 4, 0.0, M_PI / 2, M_PI / 4};
-}
+std::array<double, 7> ReadyConfiguration() { return twin::kReadyPoseRad; }
 
 ScriptedPlanResult PlanScriptedPickPlace(const mjModel& m, const mjData& d, const twin::CellIndex& idx,
                                          int target_object, const Eigen::Vector3d& place_target_W_m,

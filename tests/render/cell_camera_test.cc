@@ -11,21 +11,13 @@
 #include "twin/data_paths.h"
 #include "twin/input_error.h"
 #include "twin/render/camera_model.h"
+#include "tests/render/skip_without_egl.h"
 #include "twin/render/egl_context.h"
 #include "twin/render/offscreen_renderer.h"
 #include "twin/render/sensor_frame.h"
 
 namespace twinpick::render {
 namespace {
-
-#define SKIP_WITHOUT_EGL()                                   \
-  do {                                                       \
-    try {                                                    \
-      EglContext::Shared();                                  \
-    } catch (const std::runtime_error& e) {                  \
-      GTEST_SKIP() << "EGL cannot start here: " << e.what(); \
-    }                                                        \
-  } while (0)
 
 // One 6 cm cube on the table in view of cam_pick, top face at z = 0.06.
 constexpr const char* kOneBoxScene = R"(

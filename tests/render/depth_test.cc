@@ -8,20 +8,12 @@
 
 #include "twin/cell_model.h"
 #include "twin/render/camera_model.h"
+#include "tests/render/skip_without_egl.h"
 #include "twin/render/egl_context.h"
 #include "twin/render/offscreen_renderer.h"
 
 namespace twinpick::render {
 namespace {
-
-#define SKIP_WITHOUT_EGL()                                   \
-  do {                                                       \
-    try {                                                    \
-      EglContext::Shared();                                  \
-    } catch (const std::runtime_error& e) {                  \
-      GTEST_SKIP() << "EGL cannot start here: " << e.what(); \
-    }                                                        \
-  } while (0)
 
 // A ground plane z = 0 and cameras: straight down from 0.8 m, tilted 45 deg, looking up at the sky.
 constexpr const char* kPlaneXml = R"(

@@ -9,21 +9,12 @@
 #include <GL/gl.h>
 
 #include "twin/cell_model.h"
+#include "tests/render/skip_without_egl.h"
 #include "twin/render/egl_context.h"
 #include "twin/render/offscreen_renderer.h"
 
 namespace twinpick::render {
 namespace {
-
-// Skip (with EGL's own message) only when no headless context can start at all.
-#define SKIP_WITHOUT_EGL()                                         \
-  do {                                                             \
-    try {                                                          \
-      EglContext::Shared();                                        \
-    } catch (const std::runtime_error& e) {                        \
-      GTEST_SKIP() << "EGL cannot start here: " << e.what();       \
-    }                                                              \
-  } while (0)
 
 TEST(EglContext, SharedContextIsCurrentWithDesktopGl) {
   SKIP_WITHOUT_EGL();

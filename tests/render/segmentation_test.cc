@@ -10,21 +10,13 @@
 
 #include "twin/cell_model.h"
 #include "twin/render/camera_model.h"
+#include "tests/render/skip_without_egl.h"
 #include "twin/render/egl_context.h"
 #include "twin/render/object_labels.h"
 #include "twin/render/offscreen_renderer.h"
 
 namespace twinpick::render {
 namespace {
-
-#define SKIP_WITHOUT_EGL()                                   \
-  do {                                                       \
-    try {                                                    \
-      EglContext::Shared();                                  \
-    } catch (const std::runtime_error& e) {                  \
-      GTEST_SKIP() << "EGL cannot start here: " << e.what(); \
-    }                                                        \
-  } while (0)
 
 // Boxes: half sizes (hx, hy, hz) and centres; obj_1 carries a small lid in a child body.
 constexpr const char* kBoxesXml = R"(

@@ -1,4 +1,4 @@
-// `twinpick demo`: the default scene end to end: scene -> scripted plan -> replay with physics
+// `twinpick demo`: the default scene end to end: scene -> oracle plan -> replay with physics
 // -> judge -> video + log under recordings/<run-id>/.
 #include <chrono>
 #include <iomanip>
@@ -6,8 +6,7 @@
 
 #include "app/commands.h"
 #include "app/replay_pipeline.h"
-#include "planner/scripted/scripted_pick_place.h"
-#include "twin/cell_model.h"
+#include "app/scene_planning.h"
 #include "twin/data_paths.h"
 #include "twin/object_catalog.h"
 
@@ -20,10 +19,11 @@ inline constexpr std::uint64_t kDefaultSeed = 1;
 void RegisterDemoCommand(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand("demo", "Default cell and scene end to end: scene -> plan -> physics -> verdict -> video + log");
   cmd->footer(
-      "Run the default cell and scene end to end: generate the scene, plan a scripted top-down\n"
-      "pick-and-place of the target (the object with the highest centroid) from its ground-truth pose,\n"
+      "Run the default cell and scene end to end: generate the scene, plan the pick-and-place of the\n"
+      "target (the object with the highest centroid) from its ground-truth pose and shape,\n"
       "execute it in the twin with physics, judge it, and write video + log under recordings/<run-id>/.");
   struct Flags {
+    std::string planner = "oracle";
     int scenario = kDefaultScenario;
     std::uint64_t seed = kDefaultSeed;
     bool no_video = false;
@@ -31,6 +31,8 @@ void RegisterDemoCommand(CLI::App& app, int& exit_code) {
     VideoOptions video;
   };
   auto flags = std::make_shared<Flags>();
+  cmd->add_option("--planner", flags->planner, "oracle (grasp sampler + coupled Diff-IK + PRM) or scripted")
+      ->capture_default_str();
   cmd->add_option("--scenario", flags->scenario, "1 centre, 2 far pick, 3 obstacles beside the rack")->capture_default_str();
   cmd->add_option("--seed", flags->seed, "scene seed")->capture_default_str();
   cmd->add_flag("--no-video", flags->no_video, "skip the video and keyframes (faster)");
@@ -49,30 +51,19 @@ void RegisterDemoCommand(CLI::App& app, int& exit_code) {
               << scene.objects[scene.target_object].descriptor.name << ")\n";
 
     // Plan from the ground-truth state.
-    twin::ModelPtr model = twin::LoadSceneModel(scene, twin::MjcfDir());
-    const twin::CellIndex idx = twin::CellIndex::Resolve(*model);
-    twin::DataPtr data = twin::MakeData(*model);
-    mj_forward(model.get(), data.get());
-    const auto plan = planner::PlanScriptedPickPlace(*model, *data, idx, scene.target_object, scene.place_target_W_m);
+    ScenePlan plan = PlanScene(flags->planner, scene);
     if (!plan.ok) {
-      std::cout << "VERDICT: FAILED - no plan: " << plan.message << "\n";
+      std::cout << "VERDICT: FAILED - no plan (" << plan.failure << "): " << plan.message << "\n";
       exit_code = kExitTaskFailed;
       return;
     }
-    std::cerr << "twinpick demo: " << plan.message << "\n";
+    std::cerr << "twinpick demo: " << flags->planner << " plan: " << plan.message << "\n";
 
     // Replay and record.
     ReplayRequest request;
     request.scene = scene;
-    request.plan.meta.planner = "scripted";
-    request.plan.meta.planner_version = TWINPICK_VERSION;
-    request.plan.meta.model_hash = twin::ModelHash(*model);
-    request.plan.meta.seed = scene.seed;
-    request.plan.meta.scenario = scene.scenario;
-    request.plan.meta.target_object = scene.target_object;
-    request.plan.meta.timings_s = plan.timings_s;
+    request.plan = plan.plan;
     request.plan.meta.timings_s["scene_generation"] = scene_s;
-    request.plan.planned = plan.plan;
     request.video = flags->video;
     request.video.enabled = !flags->no_video;
     request.recordings_dir = flags->recordings.empty() ? DefaultRecordingsDir() : flags->recordings;

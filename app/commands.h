@@ -13,5 +13,7 @@ void RegisterSceneCommand(CLI::App& app, int& exit_code);
 void RegisterReplayCommand(CLI::App& app, int& exit_code);
 void RegisterDemoCommand(CLI::App& app, int& exit_code);
 void RegisterObjectsCommand(CLI::App& app, int& exit_code);
+void RegisterPlanCommand(CLI::App& app, int& exit_code);
+void RegisterEvalCommand(CLI::App& app, int& exit_code);
 
 }  // namespace twinpick::app

@@ -24,6 +24,8 @@ int main(int argc, char** argv) {
   twinpick::app::RegisterDemoCommand(app, exit_code);
   twinpick::app::RegisterSceneCommand(app, exit_code);
   twinpick::app::RegisterReplayCommand(app, exit_code);
+  twinpick::app::RegisterPlanCommand(app, exit_code);
+  twinpick::app::RegisterEvalCommand(app, exit_code);
   twinpick::app::RegisterObjectsCommand(app, exit_code);
 
   try {

@@ -22,6 +22,11 @@ twinpick_test_folder(scene twinpick_twin)
 twinpick_test_folder(log twinpick_twin)
 twinpick_test_folder(render twinpick_render)
 twinpick_test_folder(planner twinpick_planner)
+twinpick_test_folder(qp twinpick_planner alglib)
+twinpick_test_folder(kinematics twinpick_planner)
+twinpick_test_folder(diffik twinpick_planner)
+twinpick_test_folder(motion twinpick_planner)
+twinpick_test_folder(grasp twinpick_planner)
 twinpick_test_folder(app twinpick_app)
 
 # Benchmarks: Google Benchmark harness, figures in docs/benchmarks.md.

@@ -49,8 +49,9 @@ const Family& FindFamily(const std::string& category) {
 
 // Shapes of revolution -----------------------------------------------------------------
 
+// Every family stays graspable by the 2F-85 (some width <= 76 mm, the 85 mm stroke minus margin).
 TriangleMesh MakeCan(PortableRng& rng) {
-  const double R = rng.Uniform(0.026, 0.042), H = rng.Uniform(0.07, 0.16);
+  const double R = rng.Uniform(0.026, 0.038), H = rng.Uniform(0.07, 0.16);
   const double c = kChamfer_m;
   // Base chamfer, straight wall, a rolled rim and a lid recessed by 2 mm.
   return RevolveProfile({{0, 0}, {R - c, 0}, {R, c}, {R, H - c}, {R - 0.0015, H}, {R - 0.003, H},
@@ -59,7 +60,7 @@ TriangleMesh MakeCan(PortableRng& rng) {
 }
 
 TriangleMesh MakeBottle(PortableRng& rng) {
-  const double R = rng.Uniform(0.025, 0.040), H = rng.Uniform(0.16, 0.25);
+  const double R = rng.Uniform(0.025, 0.037), H = rng.Uniform(0.16, 0.25);
   const double rn = rng.Uniform(0.010, 0.015), body = rng.Uniform(0.50, 0.65) * H;
   const double cap_h = 0.02, shoulder_top = body + 0.6 * (H - cap_h - body);
   std::vector<ProfilePoint> p = {{0, 0}, {R - kChamfer_m, 0}, {R, kChamfer_m}, {R, body}};
@@ -75,7 +76,7 @@ TriangleMesh MakeBottle(PortableRng& rng) {
 }
 
 TriangleMesh MakeJar(PortableRng& rng) {
-  const double R = rng.Uniform(0.030, 0.045), H = rng.Uniform(0.07, 0.14);
+  const double R = rng.Uniform(0.028, 0.038), H = rng.Uniform(0.07, 0.14);
   const double c = kChamfer_m;
   // Body, a short shoulder into the thread, and a lid slightly narrower than the body.
   return RevolveProfile({{0, 0}, {R - c, 0}, {R, c}, {R, H - 0.025}, {R - 0.004, H - 0.018},
@@ -94,7 +95,7 @@ TriangleMesh MakeCup(PortableRng& rng) {
 }
 
 TriangleMesh MakeBowl(PortableRng& rng) {
-  const double rb = rng.Uniform(0.025, 0.030), rt = rng.Uniform(0.045, 0.050);
+  const double rb = rng.Uniform(0.022, 0.026), rt = rng.Uniform(0.034, 0.038);
   const double H = rng.Uniform(0.050, 0.065), t = 0.004, tb = 0.005;
   std::vector<ProfilePoint> p = {{0, 0}};
   // Outer wall: flat at the foot, vertical at the rim (quarter-ellipse blend).
@@ -149,7 +150,7 @@ TriangleMesh MakeBox(PortableRng& rng) {
 }
 
 TriangleMesh MakeCarton(PortableRng& rng) {
-  const double W = rng.Uniform(0.055, 0.080), D = rng.Uniform(0.055, 0.080);
+  const double W = rng.Uniform(0.055, 0.075), D = rng.Uniform(0.055, 0.075);
   const double hb = rng.Uniform(0.10, 0.19), hr = 0.5 * W * std::tan(35.0 * kPi / 180.0);
   const double fin_h = 0.010, fin_w = 0.002;
   // House profile with the sealed fin on the ridge, in (x, z); extruded along y.

@@ -1,0 +1,88 @@
+#include "planner/diffik/limits.h"
+
+#include <algorithm>
+
+namespace twinpick::planner::diffik {
+namespace {
+
+// gain (d - d_min); a pair already inside the margin may not get closer (0): dq = 0 then
+// satisfies every row, so the step QP stays feasible (pairs whose distance does not depend on
+// q to first order, e.g. the elbow capsules, would otherwise make it infeasible).
+constexpr double kMinRowNorm = 1e-9;  // [m/rad]
+
+double RowBound(const DiffIkOptions& options, double distance_m) {
+  return options.collision_gain * std::max(0.0, distance_m - options.collision_margin_m);
+}
+
+}  // namespace
+
+void JointStepBounds(const kinematics::ArmKinematics& kin, const Vector7d& q_rad, double max_joint_step_rad,
+                     Vector7d* lb_rad, Vector7d* ub_rad) {
+  for (int j = 0; j < 7; ++j) {
+    double lo = std::max(kin.q_min_rad()[j] - q_rad[j], -max_joint_step_rad);
+    double hi = std::min(kin.q_max_rad()[j] - q_rad[j], max_joint_step_rad);
+    // Outside the range: the velocity limit decides how fast it comes back.
+    if (lo > hi) {
+      if (q_rad[j] > kin.q_max_rad()[j]) hi = lo;
+      else lo = hi;
+    }
+    (*lb_rad)[j] = lo;
+    (*ub_rad)[j] = hi;
+  }
+}
+
+CollisionRows BuildCollisionRows(const kinematics::ArmKinematics& kin, const kinematics::CollisionModel& collision,
+                                 const kinematics::ArmKinematics::Frames& frames, const DiffIkOptions& options,
+                                 double threshold_m) {
+  const auto env = collision.ClosePairs(frames, threshold_m);
+  std::vector<kinematics::SelfPair> self;
+  if (options.self_collision) self = collision.CloseSelfPairs(frames, threshold_m);
+  CollisionRows r;
+  r.G.resize(static_cast<int>(env.size() + self.size()), 7);
+  r.h.resize(r.G.rows());
+  const auto& proxies = kin.proxies();
+  int row = 0;
+  // A row whose distance does not change with q (a proxy on the base, a link turning about
+  // its own axis) is always met (its bound is >= 0): left out, it would only be degenerate.
+  int source = 0;
+  auto add = [&](const Eigen::Matrix<double, 1, 7>& G, double distance_m) {
+    r.min_distance_m = std::min(r.min_distance_m, distance_m);
+    ++source;
+    if (G.norm() < kMinRowNorm) return;
+    r.pair.push_back(source - 1);
+    r.G.row(row) = G;
+    r.h[row] = RowBound(options, distance_m);
+    ++row;
+  };
+  // Robot-environment pairs: d_dot = n^T v_robot.
+  for (const auto& p : env) {
+    const int link = proxies[p.proxy].link;
+    add(-p.normal_W.transpose() * kin.PointJacobian(frames, link, p.p_robot_W), p.distance_m);
+  }
+  // Self pairs: d_dot = n^T (v_a - v_b), n from b to a.
+  for (const auto& p : self) {
+    const int la = proxies[p.proxy_a].link, lb = proxies[p.proxy_b].link;
+    add(-p.normal_W.transpose() * (kin.PointJacobian(frames, la, p.p_a_W) - kin.PointJacobian(frames, lb, p.p_b_W)),
+        p.distance_m);
+  }
+  r.G.conservativeResize(row, 7);
+  r.h.conservativeResize(row);
+  return r;
+}
+
+double MaxProxyDisplacementM(const kinematics::ArmKinematics& kin, const kinematics::ArmKinematics::Frames& frames,
+                             const Vector7d& dq_rad) {
+  // Segment points move at most as fast as an end point, surface points add radius * |w|.
+  double worst = 0.0;
+  for (const auto& c : kin.proxies()) {
+    const Eigen::Isometry3d& X = frames.X_WL[c.link];
+    const Eigen::Vector3d a_W = X * c.a_L, b_W = X * c.b_L;
+    const auto Ja = kin.FrameJacobian(frames, c.link, a_W);
+    const Eigen::Matrix<double, 6, 1> Va = Ja * dq_rad;
+    const double vb = (kin.PointJacobian(frames, c.link, b_W) * dq_rad).norm();
+    worst = std::max(worst, std::max(Va.tail<3>().norm(), vb) + c.radius_m * Va.head<3>().norm());
+  }
+  return worst;
+}
+
+}  // namespace twinpick::planner::diffik

@@ -1,0 +1,161 @@
+#include "planner/pickplace/oracle_planner.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "planner/grasp/body_mesh.h"
+#include "planner/kinematics/arm_kinematics.h"
+#include "planner/kinematics/collision_model.h"
+#include "twin/gripper_state.h"
+#include "twin/input_error.h"
+
+namespace twinpick::planner::pickplace {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+Eigen::Isometry3d BodyPose(const mjData& d, int body) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(d.xpos[3 * body], d.xpos[3 * body + 1], d.xpos[3 * body + 2]);
+  X.linear() = Eigen::Quaterniond(d.xquat[4 * body], d.xquat[4 * body + 1], d.xquat[4 * body + 2],
+                                  d.xquat[4 * body + 3]).toRotationMatrix();
+  return X;
+}
+
+// The object's desired place pose: upright axis along world z, its current yaw kept (the
+// coupled QP is free to change the yaw), base centre just above the place target.
+Eigen::Isometry3d UprightPlacePose(const Eigen::Isometry3d& X_WO, const Eigen::Vector3d& upright_axis_O,
+                                   const Eigen::Vector3d& p_target_W, double clearance_m) {
+  // Rotation taking the object's upright axis (in world) onto +z, applied to its orientation.
+  const Eigen::Vector3d up_W = X_WO.linear() * upright_axis_O.normalized();
+  const Eigen::Quaterniond tilt_fix = Eigen::Quaterniond::FromTwoVectors(up_W, Eigen::Vector3d::UnitZ());
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = tilt_fix.toRotationMatrix() * X_WO.linear();
+  X.translation() = p_target_W + Eigen::Vector3d(0, 0, clearance_m);
+  return X;
+}
+
+}  // namespace
+
+const char* ToString(PlanFailure failure) {
+  switch (failure) {
+    case PlanFailure::kNone: return "none";
+    case PlanFailure::kNoGrasp: return "no grasp";
+    case PlanFailure::kIk: return "IK";
+    case PlanFailure::kTrajectory: return "trajectory";
+    case PlanFailure::kPrm: return "PRM";
+  }
+  return "?";
+}
+
+void OracleOptions::Validate() const {
+  if (max_grasps_tried < 1 || max_grasps_tried > 1000)
+    throw twin::InputError("oracle options", "max_grasps_tried", "must be in [1, 1000]");
+  if (!(min_approach_down >= -1.0 && min_approach_down <= 1.0))
+    throw twin::InputError("oracle options", "min_approach_down", "must be in [-1, 1]");
+  if (!(place_clearance_m >= 0.0 && place_clearance_m <= 0.05))
+    throw twin::InputError("oracle options", "place_clearance_m", "must be in [0, 0.05] m");
+  std::string why;
+  if (!grasps.IsValid(&why)) throw twin::InputError("oracle options", "grasps", why);
+  if (!diffik.IsValid(&why)) throw twin::InputError("oracle options", "diffik", why);
+}
+
+OracleResult PlanOracle(const mjModel& m, const mjData& d, const twin::CellIndex& idx, const twin::Scene& scene,
+                        const OracleOptions& options) {
+  options.Validate();
+  const auto t_start = Clock::now();
+  OracleResult result;
+  const int target = scene.target_object;
+  if (target < 0 || target >= static_cast<int>(idx.object_bodies.size()))
+    throw twin::InputError("scene", "target_object", "must index one of the scene's objects");
+
+  // The planner's world: kinematics, static environment, every object as its convex hull.
+  const kinematics::ArmKinematics kin(m, idx);
+  kinematics::CollisionModel collision(m, idx, kin);
+  int target_shape = -1;
+  grasp::MeshW target_mesh;
+  for (size_t i = 0; i < idx.object_bodies.size(); ++i) {
+    grasp::MeshW mesh = grasp::BodyMeshW(m, d, idx.object_bodies[i]);
+    const int shape = collision.AddConvexHull(mesh.vertices_W, "obj_" + std::to_string(i));
+    if (static_cast<int>(i) == target) {
+      target_shape = shape;
+      target_mesh = std::move(mesh);
+    }
+  }
+  const int body = idx.object_bodies[target];
+  const Eigen::Vector3d com_W = grasp::BodyComW(m, d, body);
+
+  // Grasp candidates on the ground-truth mesh, top-down-ish approaches only.
+  auto t0 = Clock::now();
+  std::vector<grasp::GraspCandidate> candidates;
+  for (const auto& c : grasp::SampleAntipodalGrasps(target_mesh, com_W, options.gripper, options.grasps))
+    if (c.X_WH.linear().col(2).z() <= -options.min_approach_down) candidates.push_back(c);
+  result.timings_s["grasps"] = Since(t0);
+  result.grasp_candidates = static_cast<int>(candidates.size());
+  if (candidates.empty()) {
+    result.failure = PlanFailure::kNoGrasp;
+    result.message = "no feasible antipodal grasp on the target";
+    result.timings_s["total"] = Since(t_start);
+    return result;
+  }
+
+  // Try candidates in score order: coupled pick/place IK, then the dense motion.
+  const Eigen::Isometry3d X_WO = BodyPose(d, body);
+  const Eigen::Isometry3d X_WO_place = UprightPlacePose(X_WO, scene.objects[target].descriptor.upright_axis_O,
+                                                        scene.place_target_W_m, options.place_clearance_m);
+  kinematics::Vector7d q_ready;
+  for (int j = 0; j < 7; ++j) q_ready[j] = twin::kReadyPoseRad[j];
+  motion::PickPlaceMotionOptions motion_options = options.motion;
+  motion_options.target_shape = target_shape;
+  double ik_s = 0.0, motion_s = 0.0;
+  PlanFailure last_failure = PlanFailure::kIk;
+  std::string last_message;
+  for (const auto& candidate : candidates) {
+    if (result.grasps_tried >= options.max_grasps_tried) break;
+    ++result.grasps_tried;
+    diffik::PickPlaceSpec spec;
+    spec.X_WH_pick = candidate.X_WH;
+    spec.X_WO_pick = X_WO;
+    spec.X_WO_place = X_WO_place;
+    spec.place_mode = diffik::PlaceMode::kUprightAnyYaw;
+    // The gripper may touch the target at the pick configurations.
+    collision.SetIgnored(target_shape, {7}, true);
+    t0 = Clock::now();
+    const auto configs = diffik::SolvePickPlace(kin, &collision, spec, q_ready, options.diffik,
+                                                options.pick_place_iterations);
+    ik_s += Since(t0);
+    collision.SetIgnored(target_shape, {7}, false);
+    if (!configs.ok) {
+      last_failure = PlanFailure::kIk;
+      last_message = "pick-place IK: " + configs.message;
+      continue;
+    }
+    t0 = Clock::now();
+    const auto motion = motion::BuildPickPlaceMotion(kin, collision, configs, q_ready, q_ready, motion_options);
+    motion_s += Since(t0);
+    for (const auto& [stage, s] : motion.timings_s) result.timings_s["motion_" + stage] += s;
+    if (!motion.ok) {
+      const bool prm = motion.failed_stage == "transfer" || motion.failed_stage == "to_start" ||
+                       motion.failed_stage == "from_start" || motion.failed_stage.find("prm") != std::string::npos;
+      last_failure = prm ? PlanFailure::kPrm : PlanFailure::kTrajectory;
+      last_message = "motion (" + motion.failed_stage + "): " + motion.message;
+      continue;
+    }
+    result.ok = true;
+    result.plan = motion.trajectory;
+    result.message = "grasp " + std::to_string(result.grasps_tried) + " of " + std::to_string(candidates.size()) +
+                     ", width " + std::to_string(candidate.width_m * 1000.0) + " mm";
+    break;
+  }
+  result.timings_s["pick_place_ik"] = ik_s;
+  result.timings_s["motion"] = motion_s;
+  result.timings_s["total"] = Since(t_start);
+  if (!result.ok) {
+    result.failure = last_failure;
+    result.message = last_message + " (after " + std::to_string(result.grasps_tried) + " grasp(s))";
+  }
+  return result;
+}
+
+}  // namespace twinpick::planner::pickplace

@@ -1,0 +1,50 @@
+#pragma once
+// The oracle pick-and-place planner: ground-truth object meshes and poses (no perception),
+// antipodal grasps on the target's mesh, the paper's coupled multi-configuration Diff-IK for
+// the pick, place (upright, any yaw), approach and entry configurations, then dense Cartesian
+// segments and PRM transfers. It is the ceiling the learned planners are measured against.
+#include <map>
+#include <string>
+
+#include <mujoco/mujoco.h>
+
+#include "planner/diffik/diffik.h"
+#include "planner/grasp/antipodal_sampler.h"
+#include "planner/motion/pick_place_motion.h"
+#include "twin/cell_model.h"
+#include "twin/scene.h"
+#include "twin/trajectory.h"
+
+namespace twinpick::planner::pickplace {
+
+struct OracleOptions {
+  grasp::GripperGeometry gripper;
+  grasp::AntipodalOptions grasps;
+  int max_grasps_tried = 10;         // candidates tried in score order
+  double min_approach_down = 0.0;    // keep grasps whose approach axis has z_W <= -this (0: horizontal too)
+  double place_clearance_m = 0.005;  // object base this far above the rack when released
+  diffik::DiffIkOptions diffik;
+  int pick_place_iterations = 300;
+  motion::PickPlaceMotionOptions motion;
+  void Validate() const;             // throws twin::InputError("oracle options", field, ...)
+};
+
+// Why a plan failed, for the evaluation's failure classes.
+enum class PlanFailure { kNone, kNoGrasp, kIk, kTrajectory, kPrm };
+const char* ToString(PlanFailure failure);
+
+struct OracleResult {
+  bool ok = false;
+  PlanFailure failure = PlanFailure::kNone;
+  std::string message;
+  twin::JointTrajectory plan;
+  int grasp_candidates = 0;
+  int grasps_tried = 0;
+  std::map<std::string, double> timings_s;  // grasps, pick_place_ik, motion (and its stages), total
+};
+
+// Plan for the scene's target in the state d (objects at rest, as the scene put them).
+OracleResult PlanOracle(const mjModel& m, const mjData& d, const twin::CellIndex& idx, const twin::Scene& scene,
+                        const OracleOptions& options = {});
+
+}  // namespace twinpick::planner::pickplace

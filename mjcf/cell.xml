@@ -13,7 +13,7 @@
     <flag multiccd="enable"/>
   </option>
   <!-- Fixed contact/constraint buffers sized for clutter; overflows are reported as failures. -->
-  <size nconmax="400" njmax="2000" nstack="2000000"/>
+  <size nconmax="300" njmax="1000" nstack="2000000"/>
 
   <visual>
     <global offwidth="640" offheight="480"/>

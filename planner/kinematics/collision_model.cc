@@ -352,10 +352,16 @@ int CollisionModel::AddConvexHull(const std::vector<Eigen::Vector3d>& vertices_W
   for (const Eigen::Vector3d& v : vertices_W) {
     if (!v.allFinite()) throw twin::InputError(name, "vertices", "must be finite");
   }
+  return AddFclConvex(vertices_W, HullFaces(vertices_W, name), name);
+}
+
+int CollisionModel::AddFclConvex(const std::vector<Eigen::Vector3d>& vertices_W, const std::vector<int>& faces,
+                                 const std::string& name) {
+  // An FCL convex shape and its world bounding box for the broadphase.
   Shape s;
   s.kind = Kind::kFcl;
   s.name = name;
-  s.geom = MakeFclConvex(vertices_W, HullFaces(vertices_W, name));
+  s.geom = MakeFclConvex(vertices_W, faces);
   s.lo_W = Eigen::Vector3d::Constant(INFINITY);
   s.hi_W = Eigen::Vector3d::Constant(-INFINITY);
   for (const Eigen::Vector3d& v : vertices_W) {
@@ -364,6 +370,21 @@ int CollisionModel::AddConvexHull(const std::vector<Eigen::Vector3d>& vertices_W
   }
   impl_->shapes.push_back(std::move(s));
   return num_shapes() - 1;
+}
+
+int CollisionModel::AddCompiledMeshHull(const mjModel& m, const mjData& d, int geom, const std::string& name) {
+  if (geom < 0 || geom >= m.ngeom || m.geom_type[geom] != mjGEOM_MESH)
+    throw twin::InputError(name, "geom", "must be a mesh geom of the model, got " + std::to_string(geom));
+  // Mesh vertices (MuJoCo's mesh frame = the geom frame) placed in the world.
+  const int mesh = m.geom_dataid[geom];
+  const Eigen::Vector3d p(d.geom_xpos[3 * geom], d.geom_xpos[3 * geom + 1], d.geom_xpos[3 * geom + 2]);
+  const Eigen::Matrix3d R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d.geom_xmat + 9 * geom);
+  std::vector<Eigen::Vector3d> vertices_W(static_cast<size_t>(m.mesh_vertnum[mesh]));
+  for (int v = 0; v < m.mesh_vertnum[mesh]; ++v) {
+    const float* x = m.mesh_vert + 3 * (m.mesh_vertadr[mesh] + v);
+    vertices_W[static_cast<size_t>(v)] = p + R * Eigen::Vector3d(x[0], x[1], x[2]);
+  }
+  return AddFclConvex(vertices_W, HullFacesFromMeshGraph(m, mesh), name);
 }
 
 void CollisionModel::SetIgnored(int shape, const std::vector<int>& links, bool ignored) {

@@ -67,6 +67,9 @@ class CollisionModel {
   // Returns the shape id.
   int AddPointCloud(const std::vector<Eigen::Vector3d>& points_W, double voxel_m, const std::string& name);
   int AddConvexHull(const std::vector<Eigen::Vector3d>& vertices_W, const std::string& name);
+  // The convex hull MuJoCo already compiled for mesh geom `geom`, placed where d has it (needs
+  // d's kinematics). Much cheaper than AddConvexHull, which compiles a model to get the hull.
+  int AddCompiledMeshHull(const mjModel& m, const mjData& d, int geom, const std::string& name);
   // Temporarily ignore a shape for some links (e.g. the target object vs the gripper while
   // grasping); links 1..7.
   void SetIgnored(int shape, const std::vector<int>& links, bool ignored);
@@ -86,6 +89,7 @@ class CollisionModel {
   static double CloudPointRadius(double voxel_m) { return 0.5 * voxel_m; }
 
  private:
+  int AddFclConvex(const std::vector<Eigen::Vector3d>& vertices_W, const std::vector<int>& faces, const std::string& name);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

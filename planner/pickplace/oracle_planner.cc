@@ -76,13 +76,17 @@ OracleResult PlanOracle(const mjModel& m, const mjData& d, const twin::CellIndex
   int target_shape = -1;
   grasp::MeshW target_mesh;
   for (size_t i = 0; i < idx.object_bodies.size(); ++i) {
-    grasp::MeshW mesh = grasp::BodyMeshW(m, d, idx.object_bodies[i]);
-    const int shape = collision.AddConvexHull(mesh.vertices_W, "obj_" + std::to_string(i));
+    // MuJoCo's own compiled hull of the object's mesh geom (the twin collides with the same hull).
+    int shape = -1;
+    for (int g = 0; g < m.ngeom; ++g)
+      if (m.geom_bodyid[g] == idx.object_bodies[i] && m.geom_type[g] == mjGEOM_MESH)
+        shape = collision.AddCompiledMeshHull(m, d, g, "obj_" + std::to_string(i));
     if (static_cast<int>(i) == target) {
       target_shape = shape;
-      target_mesh = std::move(mesh);
+      target_mesh = grasp::BodyMeshW(m, d, idx.object_bodies[i]);
     }
   }
+  result.timings_s["world_model"] = Since(t_start);
   const int body = idx.object_bodies[target];
   const Eigen::Vector3d com_W = grasp::BodyComW(m, d, body);
 

@@ -49,11 +49,14 @@ struct GiWorkspace {
   Eigen::VectorXd w;      // n, J^T g (polish)
   Eigen::VectorXd y;      // n, J^-1 x (polish)
   Eigen::VectorXd norm_eq, norm_in;  // row norms of A_eq and C
+  Eigen::VectorXd v_in;              // m_in, cached normalised slacks (d_i - c_i^T x) / |c_i|
+  int dirty_lo = 0, dirty_hi = 0;    // entries [lo, hi) of x changed since v_in was refreshed
   Eigen::VectorXd rot_c, rot_s;      // n, cosines and sines of one rotation chain
   std::vector<int> block_start;      // blocks + 1 offsets
   std::vector<int> j_lo, j_hi;       // n, rows [lo, hi) of column j of J that may be nonzero
   std::vector<int> eq_lo, eq_hi;     // m_eq, nonzero columns [lo, hi) of A_eq's rows
   std::vector<int> in_lo, in_hi;     // m_in, nonzero columns [lo, hi) of C's rows
+  std::vector<int> nz;               // n, columns of J2 where d is nonzero (Compress)
   std::vector<int> active;           // n, constraint ids of the working set (position order)
   std::vector<char> in_working;      // m_eq + m_in + 2n, 1 when the constraint is in the working set
   int q = 0;                         // working-set size
@@ -78,6 +81,7 @@ struct GiWorkspace {
     rot_s.resize(n);
     norm_eq.resize(m_eq);
     norm_in.resize(m_in);
+    v_in.resize(m_in);
     j_lo.resize(n);
     j_hi.resize(n);
     eq_lo.resize(m_eq);
@@ -85,6 +89,7 @@ struct GiWorkspace {
     in_lo.resize(m_in);
     in_hi.resize(m_in);
     active.resize(n);
+    nz.resize(n);
     in_working.resize(m_eq + m_in + 2 * n);
   }
 };
@@ -138,40 +143,6 @@ inline double Dot(const double* a, const double* b, int len) {
   return v;
 }
 
-// Applies the chain of rotations j = last..first+1 (descending) to columns of the
-// column-major matrix M (leading dimension ld) over rows [lo, hi): rotation j mixes columns
-// j-1 and j as (c a + s b, c b - s a). Rows are processed four at a time with the carried
-// column kept in registers, so each element is loaded and stored once for the whole chain.
-void ApplyDescendingChain(double* M, int ld, int lo, int hi, int first, int last, const double* c,
-                          const double* s) {
-  int i = lo;
-  for (; i + 4 <= hi; i += 4) {
-    const double* top = M + static_cast<std::ptrdiff_t>(last) * ld + i;
-    V2 b0 = Load2(top), b1 = Load2(top + 2);
-    for (int j = last; j > first; --j) {
-      double* ca = M + static_cast<std::ptrdiff_t>(j - 1) * ld + i;
-      const double cj = c[j], sj = s[j];
-      const V2 a0 = Load2(ca), a1 = Load2(ca + 2);
-      Store2(ca + ld, cj * b0 - sj * a0);
-      Store2(ca + ld + 2, cj * b1 - sj * a1);
-      b0 = cj * a0 + sj * b0;
-      b1 = cj * a1 + sj * b1;
-    }
-    double* out = M + static_cast<std::ptrdiff_t>(first) * ld + i;
-    Store2(out, b0);
-    Store2(out + 2, b1);
-  }
-  for (; i < hi; ++i) {
-    double b = M[static_cast<std::ptrdiff_t>(last) * ld + i];
-    for (int j = last; j > first; --j) {
-      const double a = M[static_cast<std::ptrdiff_t>(j - 1) * ld + i];
-      M[static_cast<std::ptrdiff_t>(j) * ld + i] = c[j] * b - s[j] * a;
-      b = c[j] * a + s[j] * b;
-    }
-    M[static_cast<std::ptrdiff_t>(first) * ld + i] = b;
-  }
-}
-
 // Applies the chain of rotations j = first..last-1 (ascending) to columns of M over rows
 // [lo, hi): rotation j mixes columns j and j+1 as (c a + s b, c b - s a).
 void ApplyAscendingChain(double* M, int ld, int lo, int hi, int first, int last, const double* c,
@@ -204,6 +175,41 @@ void ApplyAscendingChain(double* M, int ld, int lo, int hi, int first, int last,
   }
 }
 
+// Applies the chain of rotations t = m-1..1 (descending) to the columns idx[0..m) of M over
+// rows [lo, hi): rotation t mixes columns idx[t-1] (a) and idx[t] (b) as (c a + s b, c b - s a)
+// with c[t], s[t]. Rows go four at a time with the carried column kept in registers, so
+// each element is loaded and stored once for the whole chain.
+void ApplySparseChain(double* M, int ld, int lo, int hi, const int* idx, int m, const double* c,
+                      const double* s) {
+  int i = lo;
+  for (; i + 4 <= hi; i += 4) {
+    const double* top = M + static_cast<std::ptrdiff_t>(idx[m - 1]) * ld + i;
+    V2 b0 = Load2(top), b1 = Load2(top + 2);
+    for (int t = m - 1; t > 0; --t) {
+      double* ca = M + static_cast<std::ptrdiff_t>(idx[t - 1]) * ld + i;
+      double* cb = M + static_cast<std::ptrdiff_t>(idx[t]) * ld + i;
+      const double ct = c[t], st = s[t];
+      const V2 a0 = Load2(ca), a1 = Load2(ca + 2);
+      Store2(cb, ct * b0 - st * a0);
+      Store2(cb + 2, ct * b1 - st * a1);
+      b0 = ct * a0 + st * b0;
+      b1 = ct * a1 + st * b1;
+    }
+    double* out = M + static_cast<std::ptrdiff_t>(idx[0]) * ld + i;
+    Store2(out, b0);
+    Store2(out + 2, b1);
+  }
+  for (; i < hi; ++i) {
+    double b = M[static_cast<std::ptrdiff_t>(idx[m - 1]) * ld + i];
+    for (int t = m - 1; t > 0; --t) {
+      const double a = M[static_cast<std::ptrdiff_t>(idx[t - 1]) * ld + i];
+      M[static_cast<std::ptrdiff_t>(idx[t]) * ld + i] = c[t] * b - s[t] * a;
+      b = c[t] * a + s[t] * b;
+    }
+    M[static_cast<std::ptrdiff_t>(idx[0]) * ld + i] = b;
+  }
+}
+
 // One solve: the Goldfarb-Idnani iteration over a prepared workspace.
 class GoldfarbIdnani {
  public:
@@ -232,7 +238,13 @@ class GoldfarbIdnani {
   // Drops the working-set entry at position pos (an inequality).
   void Drop(int pos);
   // The most violated inactive inequality or bound; -1 when none exceeds the tolerance.
-  int MostViolated() const;
+  // Refreshes the cached slacks of the rows that touch the changed entries of x.
+  int MostViolated();
+  // Marks x[lo, hi) as changed.
+  void Touch(int lo, int hi) {
+    ws_.dirty_lo = std::min(ws_.dirty_lo, lo);
+    ws_.dirty_hi = std::max(ws_.dirty_hi, hi);
+  }
   double ViolationTolerance(int k) const;
   // Recomputes x and u exactly from the working set's factorisation.
   void Polish();
@@ -308,6 +320,8 @@ void GoldfarbIdnani::PrepareRows() {
     w.norm_in[i] = w.Ct.col(i).norm();
   }
   std::fill(w.in_working.begin(), w.in_working.end(), 0);
+  w.dirty_lo = 0;
+  w.dirty_hi = n_;
   w.q = 0;
   w.num_eq_active = 0;
 }
@@ -365,42 +379,71 @@ void GoldfarbIdnani::Direction(int k) {
     for (int j = 0; j < n_; ++j) w.d[j] = s * w.J(i, j);
     return;
   }
-  // Dense rows: one product with the rows of J in the normal's support.
   const int len = hi - lo;
   if (len == 0) {
     w.d.setZero();
     return;
   }
-  const Eigen::Map<const Eigen::VectorXd> nseg(nrow + lo, len);
-  w.d.noalias() = w.J.middleRows(lo, len).transpose() * nseg;
-  if (sign < 0.0) w.d = -w.d;
+  // Columns of J whose row range meets the normal's support; the others give exactly zero.
+  int meeting = 0;
+  for (int j = 0; j < n_; ++j) meeting += (w.j_lo[j] < hi && w.j_hi[j] > lo) ? 1 : 0;
+  if (2 * meeting > n_) {
+    // Mostly filled J: one product with the rows of J in the normal's support.
+    const Eigen::Map<const Eigen::VectorXd> nseg(nrow + lo, len);
+    w.d.noalias() = w.J.middleRows(lo, len).transpose() * nseg;
+    if (sign < 0.0) w.d = -w.d;
+    return;
+  }
+  // Sparse J: d_j = n^T J_j over the overlap of the support and column j's row range.
+  const double* Jd = w.J.data();
+  for (int j = 0; j < n_; ++j) {
+    const int a = std::max(lo, w.j_lo[j]), b = std::min(hi, w.j_hi[j]);
+    w.d[j] = a < b ? sign * Dot(Jd + static_cast<std::ptrdiff_t>(j) * n_ + a, nrow + a, b - a) : 0.0;
+  }
 }
 
 void GoldfarbIdnani::Compress() {
   Workspace& w = ws_;
   const int q = w.q;
-  // Last nonzero of d2; nothing to rotate when d[q+1..n) is already zero.
-  int last = n_ - 1;
-  while (last > q && w.d[last] == 0.0) --last;
-  if (last <= q) return;
-  // Rotations from d alone, bottom up; d[q] ends up carrying |d2|.
-  double b = w.d[last];
-  int lo = w.j_lo[last], hi = w.j_hi[last];
-  for (int j = last; j > q; --j) {
-    const double a = w.d[j - 1];
-    const double h = std::sqrt(a * a + b * b);
-    w.rot_c[j] = a / h;
-    w.rot_s[j] = b / h;
-    w.d[j] = 0.0;
-    b = h;
-    lo = std::min(lo, w.j_lo[j - 1]);
-    hi = std::max(hi, w.j_hi[j - 1]);
+  // Columns of J2 (positions q..n) where d is nonzero; only these are rotated. The order of
+  // J2's columns is free (any orthogonal change of J2 keeps J^T N_A = [R; 0]), so the combined
+  // column is then swapped into position q.
+  int m = 0;
+  for (int j = q; j < n_; ++j) {
+    if (w.d[j] != 0.0) w.nz[m++] = j;
   }
-  w.d[q] = b;
-  ApplyDescendingChain(w.J.data(), n_, lo, hi, q, last, w.rot_c.data(), w.rot_s.data());
-  for (int j = q; j <= last; ++j) {
-    w.j_lo[j] = lo;
-    w.j_hi[j] = hi;
+  if (m == 0) return;
+  const int* idx = w.nz.data();
+  if (m > 1) {
+    // Rotations from d alone, bottom up; d[idx[0]] ends up carrying |d2|.
+    double b = w.d[idx[m - 1]];
+    int lo = w.j_lo[idx[m - 1]], hi = w.j_hi[idx[m - 1]];
+    for (int t = m - 1; t > 0; --t) {
+      const int ja = idx[t - 1];
+      const double a = w.d[ja];
+      const double h = std::sqrt(a * a + b * b);
+      w.rot_c[t] = a / h;
+      w.rot_s[t] = b / h;
+      w.d[idx[t]] = 0.0;
+      b = h;
+      lo = std::min(lo, w.j_lo[ja]);
+      hi = std::max(hi, w.j_hi[ja]);
+    }
+    w.d[idx[0]] = b;
+    ApplySparseChain(w.J.data(), n_, lo, hi, idx, m, w.rot_c.data(), w.rot_s.data());
+    for (int t = 0; t < m; ++t) {
+      w.j_lo[idx[t]] = lo;
+      w.j_hi[idx[t]] = hi;
+    }
+  }
+  // Move the combined column to position q (a column swap; d[q] was zero when idx[0] > q).
+  const int f = idx[0];
+  if (f != q) {
+    const int lo = std::min(w.j_lo[f], w.j_lo[q]), hi = std::max(w.j_hi[f], w.j_hi[q]);
+    for (int i = lo; i < hi; ++i) std::swap(w.J(i, f), w.J(i, q));
+    std::swap(w.j_lo[f], w.j_lo[q]);
+    std::swap(w.j_hi[f], w.j_hi[q]);
+    std::swap(w.d[f], w.d[q]);
   }
 }
 
@@ -474,18 +517,28 @@ void GoldfarbIdnani::Drop(int pos) {
   --w.q;
 }
 
-int GoldfarbIdnani::MostViolated() const {
-  const Workspace& w = ws_;
+int GoldfarbIdnani::MostViolated() {
+  Workspace& w = ws_;
   const double x_scale = std::max(1.0, w.x.cwiseAbs().maxCoeff());
   const double tol = o_.feasibility_tolerance * x_scale;
+  // Rows whose support meets the changed part of x get their slack recomputed.
+  const int dlo = w.dirty_lo, dhi = w.dirty_hi;
+  if (dlo < dhi) {
+    for (int i = 0; i < m_in_; ++i) {
+      const int lo = w.in_lo[i], hi = w.in_hi[i];
+      if (hi <= dlo || lo >= dhi || w.norm_in[i] == 0.0) continue;
+      const double slack = p_.d[i] - Dot(w.Ct.col(i).data() + lo, w.x.data() + lo, hi - lo);
+      w.v_in[i] = slack / w.norm_in[i];
+    }
+    w.dirty_lo = n_;
+    w.dirty_hi = 0;
+  }
   int best = -1;
   double best_v = -tol;  // normalised slack must be below -tol to count
   for (int i = 0; i < m_in_; ++i) {
     const int k = m_eq_ + i;
     if (w.in_working[k] || w.norm_in[i] == 0.0) continue;
-    const int lo = w.in_lo[i];
-    const double slack = p_.d[i] - Dot(w.Ct.col(i).data() + lo, w.x.data() + lo, w.in_hi[i] - lo);
-    const double v = slack / w.norm_in[i];
+    const double v = w.v_in[i];
     if (v < best_v) {
       best_v = v;
       best = k;
@@ -535,6 +588,7 @@ void GoldfarbIdnani::Polish() {
   }
   for (int i = q; i < n_; ++i) w.y[i] = -w.w[i];
   w.x.noalias() = w.J * w.y;
+  Touch(0, n_);
   for (int i = 0; i < q; ++i) w.d[i] = w.y[i] + w.w[i];
   DualDirection(0);
   for (int i = 0; i < q; ++i) w.u[i] = w.r[i];
@@ -609,6 +663,7 @@ QpResult GoldfarbIdnani::Run() {
     const double t = -s / (dq * dq);
     const int lo = w.j_lo[w.q], hi = w.j_hi[w.q];
     w.x.segment(lo, hi - lo) += (t * dq) * w.J.col(w.q).segment(lo, hi - lo);
+    Touch(lo, hi);
     Add(k, t);
   }
 
@@ -659,6 +714,7 @@ QpResult GoldfarbIdnani::Run() {
       if (!dependent) {
         const int lo = w.j_lo[w.q], hi = w.j_hi[w.q];
         w.x.segment(lo, hi - lo) += (t * dq) * w.J.col(w.q).segment(lo, hi - lo);
+        Touch(lo, hi);
       }
       if (t2 <= t1) {
         Add(p, u_p);

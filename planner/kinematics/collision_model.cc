@@ -287,7 +287,20 @@ void CollisionModel::Impl::AddFromGeom(const mjModel& m, const mjData& d, int g)
   shapes.push_back(std::move(s));
 }
 
+namespace {
+// A state of m with its kinematics computed (static geoms at their poses).
+twin::DataPtr KinematicsData(const mjModel& m) {
+  twin::DataPtr d = twin::MakeData(m);
+  mj_kinematics(&m, d.get());
+  return d;
+}
+}  // namespace
+
 CollisionModel::CollisionModel(const mjModel& m, const twin::CellIndex& idx, const ArmKinematics& kinematics)
+    : CollisionModel(m, *KinematicsData(m), idx, kinematics) {}
+
+CollisionModel::CollisionModel(const mjModel& m, const mjData& d, const twin::CellIndex& idx,
+                               const ArmKinematics& kinematics)
     : impl_(std::make_unique<Impl>()) {
   // Robot proxies and their FCL shapes (for the convex-shape path).
   impl_->proxies = kinematics.proxies();
@@ -300,15 +313,13 @@ CollisionModel::CollisionModel(const mjModel& m, const twin::CellIndex& idx, con
     }
   }
   // Static environment: collision geoms neither on the robot nor on an "obj_<i>" body, at qpos0.
-  twin::DataPtr d = twin::MakeData(m);
-  mj_kinematics(&m, d.get());
   for (int g = 0; g < m.ngeom; ++g) {
     const int body = m.geom_bodyid[g];
     if ((m.geom_contype[g] | m.geom_conaffinity[g]) == 0 || idx.IsRobotBody(m, body)) continue;
     const char* root = mj_id2name(&m, mjOBJ_BODY, m.body_rootid[body]);
     const char* own = mj_id2name(&m, mjOBJ_BODY, body);
     if ((root && std::strncmp(root, "obj_", 4) == 0) || (own && std::strncmp(own, "obj_", 4) == 0)) continue;
-    impl_->AddFromGeom(m, *d, g);
+    impl_->AddFromGeom(m, d, g);
   }
   // Self pairs: proxies on links at least two apart, unless already touching at the ready pose.
   Vector7d q_ready;

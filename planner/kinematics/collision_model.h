@@ -59,6 +59,9 @@ class CollisionModel {
   // Static environment from m: every collision geom that belongs neither to the robot nor to a
   // scene object body "obj_<i>" (table, rack, obstacles; floor plane included).
   CollisionModel(const mjModel& m, const twin::CellIndex& idx, const ArmKinematics& kinematics);
+  // Same, reading the static geoms' poses from d (any state of m with current kinematics),
+  // which saves allocating an mjData.
+  CollisionModel(const mjModel& m, const mjData& d, const twin::CellIndex& idx, const ArmKinematics& kinematics);
   ~CollisionModel();
   CollisionModel(CollisionModel&&) noexcept;
   CollisionModel& operator=(CollisionModel&&) noexcept;

@@ -72,7 +72,7 @@ OracleResult PlanOracle(const mjModel& m, const mjData& d, const twin::CellIndex
 
   // The planner's world: kinematics, static environment, every object as its convex hull.
   const kinematics::ArmKinematics kin(m, idx);
-  kinematics::CollisionModel collision(m, idx, kin);
+  kinematics::CollisionModel collision(m, d, idx, kin);
   int target_shape = -1;
   grasp::MeshW target_mesh;
   for (size_t i = 0; i < idx.object_bodies.size(); ++i) {

@@ -143,6 +143,40 @@ inline double Dot(const double* a, const double* b, int len) {
   return v;
 }
 
+// Applies the chain of rotations j = last..first+1 (descending) to columns of the
+// column-major matrix M (leading dimension ld) over rows [lo, hi): rotation j mixes columns
+// j-1 and j as (c a + s b, c b - s a). Rows are processed four at a time with the carried
+// column kept in registers, so each element is loaded and stored once for the whole chain.
+void ApplyDescendingChain(double* M, int ld, int lo, int hi, int first, int last, const double* c,
+                          const double* s) {
+  int i = lo;
+  for (; i + 4 <= hi; i += 4) {
+    const double* top = M + static_cast<std::ptrdiff_t>(last) * ld + i;
+    V2 b0 = Load2(top), b1 = Load2(top + 2);
+    for (int j = last; j > first; --j) {
+      double* ca = M + static_cast<std::ptrdiff_t>(j - 1) * ld + i;
+      const double cj = c[j], sj = s[j];
+      const V2 a0 = Load2(ca), a1 = Load2(ca + 2);
+      Store2(ca + ld, cj * b0 - sj * a0);
+      Store2(ca + ld + 2, cj * b1 - sj * a1);
+      b0 = cj * a0 + sj * b0;
+      b1 = cj * a1 + sj * b1;
+    }
+    double* out = M + static_cast<std::ptrdiff_t>(first) * ld + i;
+    Store2(out, b0);
+    Store2(out + 2, b1);
+  }
+  for (; i < hi; ++i) {
+    double b = M[static_cast<std::ptrdiff_t>(last) * ld + i];
+    for (int j = last; j > first; --j) {
+      const double a = M[static_cast<std::ptrdiff_t>(j - 1) * ld + i];
+      M[static_cast<std::ptrdiff_t>(j) * ld + i] = c[j] * b - s[j] * a;
+      b = c[j] * a + s[j] * b;
+    }
+    M[static_cast<std::ptrdiff_t>(first) * ld + i] = b;
+  }
+}
+
 // Applies the chain of rotations j = first..last-1 (ascending) to columns of M over rows
 // [lo, hi): rotation j mixes columns j and j+1 as (c a + s b, c b - s a).
 void ApplyAscendingChain(double* M, int ld, int lo, int hi, int first, int last, const double* c,
@@ -384,22 +418,11 @@ void GoldfarbIdnani::Direction(int k) {
     w.d.setZero();
     return;
   }
-  // Columns of J whose row range meets the normal's support; the others give exactly zero.
-  int meeting = 0;
-  for (int j = 0; j < n_; ++j) meeting += (w.j_lo[j] < hi && w.j_hi[j] > lo) ? 1 : 0;
-  if (2 * meeting > n_) {
-    // Mostly filled J: one product with the rows of J in the normal's support.
-    const Eigen::Map<const Eigen::VectorXd> nseg(nrow + lo, len);
-    w.d.noalias() = w.J.middleRows(lo, len).transpose() * nseg;
-    if (sign < 0.0) w.d = -w.d;
-    return;
-  }
-  // Sparse J: d_j = n^T J_j over the overlap of the support and column j's row range.
-  const double* Jd = w.J.data();
-  for (int j = 0; j < n_; ++j) {
-    const int a = std::max(lo, w.j_lo[j]), b = std::min(hi, w.j_hi[j]);
-    w.d[j] = a < b ? sign * Dot(Jd + static_cast<std::ptrdiff_t>(j) * n_ + a, nrow + a, b - a) : 0.0;
-  }
+  // One product with the rows of J in the normal's support (measured faster here than a
+  // per-column product restricted to J's row ranges, even when J is still sparse).
+  const Eigen::Map<const Eigen::VectorXd> nseg(nrow + lo, len);
+  w.d.noalias() = w.J.middleRows(lo, len).transpose() * nseg;
+  if (sign < 0.0) w.d = -w.d;
 }
 
 void GoldfarbIdnani::Compress() {
@@ -430,7 +453,14 @@ void GoldfarbIdnani::Compress() {
       hi = std::max(hi, w.j_hi[ja]);
     }
     w.d[idx[0]] = b;
-    ApplySparseChain(w.J.data(), n_, lo, hi, idx, m, w.rot_c.data(), w.rot_s.data());
+    if (idx[m - 1] - idx[0] == m - 1) {
+      // Contiguous columns: the cheaper addressing of the plain chain (rotation t sits at
+      // index idx[0] + t there).
+      ApplyDescendingChain(w.J.data(), n_, lo, hi, idx[0], idx[m - 1], w.rot_c.data() - idx[0],
+                           w.rot_s.data() - idx[0]);
+    } else {
+      ApplySparseChain(w.J.data(), n_, lo, hi, idx, m, w.rot_c.data(), w.rot_s.data());
+    }
     for (int t = 0; t < m; ++t) {
       w.j_lo[idx[t]] = lo;
       w.j_hi[idx[t]] = hi;
@@ -521,27 +551,24 @@ int GoldfarbIdnani::MostViolated() {
   Workspace& w = ws_;
   const double x_scale = std::max(1.0, w.x.cwiseAbs().maxCoeff());
   const double tol = o_.feasibility_tolerance * x_scale;
-  // Rows whose support meets the changed part of x get their slack recomputed.
+  // Rows whose support meets the changed part of x get their slack recomputed, in the same
+  // pass that picks the most violated row.
   const int dlo = w.dirty_lo, dhi = w.dirty_hi;
-  if (dlo < dhi) {
-    for (int i = 0; i < m_in_; ++i) {
-      const int lo = w.in_lo[i], hi = w.in_hi[i];
-      if (hi <= dlo || lo >= dhi || w.norm_in[i] == 0.0) continue;
-      const double slack = p_.d[i] - Dot(w.Ct.col(i).data() + lo, w.x.data() + lo, hi - lo);
-      w.v_in[i] = slack / w.norm_in[i];
-    }
-    w.dirty_lo = n_;
-    w.dirty_hi = 0;
-  }
+  w.dirty_lo = n_;
+  w.dirty_hi = 0;
   int best = -1;
   double best_v = -tol;  // normalised slack must be below -tol to count
   for (int i = 0; i < m_in_; ++i) {
-    const int k = m_eq_ + i;
-    if (w.in_working[k] || w.norm_in[i] == 0.0) continue;
+    const int lo = w.in_lo[i], hi = w.in_hi[i];
+    if (w.norm_in[i] == 0.0) continue;
+    if (hi > dlo && lo < dhi) {
+      const double slack = p_.d[i] - Dot(w.Ct.col(i).data() + lo, w.x.data() + lo, hi - lo);
+      w.v_in[i] = slack / w.norm_in[i];
+    }
     const double v = w.v_in[i];
-    if (v < best_v) {
+    if (v < best_v && !w.in_working[m_eq_ + i]) {
       best_v = v;
-      best = k;
+      best = m_eq_ + i;
     }
   }
   const int kb = m_eq_ + m_in_;

@@ -5,39 +5,24 @@
 #include <random>
 
 #include "planner/diffik/diffik.h"
+#include "tests/planner_cell.h"
 #include "twin/cell_model.h"
 #include "twin/data_paths.h"
 #include "twin/gripper_state.h"
 
 namespace twinpick::planner::diffik::testing {
 
-struct CellKinematics {
-  twin::ModelPtr model;
-  twin::CellIndex idx;
-  std::unique_ptr<kinematics::ArmKinematics> kin;
-  std::unique_ptr<kinematics::CollisionModel> collision;
-};
+using CellKinematics = ::twinpick::planner::testing::PlannerCell;
 
 // The plain cell (no scene objects), or the cell plus extra MJCF (e.g. a box obstacle).
-inline CellKinematics MakeCell(const std::string& extra_xml = "") {
-  CellKinematics c;
-  c.model = twin::LoadCellModel(twin::MjcfDir(), extra_xml);
-  c.idx = twin::CellIndex::Resolve(*c.model);
-  c.kin = std::make_unique<kinematics::ArmKinematics>(*c.model, c.idx);
-  c.collision = std::make_unique<kinematics::CollisionModel>(*c.model, c.idx, *c.kin);
-  return c;
-}
+inline CellKinematics MakeCell(const std::string& extra_xml = "") { return ::twinpick::planner::testing::MakePlannerCell(extra_xml); }
 
 inline const CellKinematics& Cell() {
   static const CellKinematics cell = MakeCell();
   return cell;
 }
 
-inline Vector7d ReadyQ() {
-  Vector7d q;
-  for (int j = 0; j < 7; ++j) q[j] = twin::kReadyPoseRad[j];
-  return q;
-}
+using ::twinpick::planner::testing::ReadyQ;
 
 // A configuration near ready: each joint moved by up to +-spread_rad, kept 0.05 rad inside its range.
 inline Vector7d RandomNearReady(const kinematics::ArmKinematics& kin, std::mt19937& rng, double spread_rad) {

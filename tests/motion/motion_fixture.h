@@ -6,33 +6,19 @@
 #include <vector>
 
 #include "planner/motion/pick_place_motion.h"
+#include "tests/planner_cell.h"
 #include "twin/cell_model.h"
 #include "twin/data_paths.h"
 #include "twin/gripper_state.h"
 
 namespace twinpick::planner::motion::testing {
 
-struct Cell {
-  twin::ModelPtr model;
-  twin::CellIndex idx;
-  std::unique_ptr<kinematics::ArmKinematics> kin;
-  std::unique_ptr<kinematics::CollisionModel> collision;
-};
+using Cell = ::twinpick::planner::testing::PlannerCell;
 
-inline Cell MakeCell(const std::string& extra_xml = "") {
-  Cell c;
-  c.model = twin::LoadCellModel(twin::MjcfDir(), extra_xml);
-  c.idx = twin::CellIndex::Resolve(*c.model);
-  c.kin = std::make_unique<kinematics::ArmKinematics>(*c.model, c.idx);
-  c.collision = std::make_unique<kinematics::CollisionModel>(*c.model, c.idx, *c.kin);
-  return c;
-}
+// The plain cell (no scene objects), or the cell plus extra MJCF (e.g. a box obstacle).
+inline Cell MakeCell(const std::string& extra_xml = "") { return ::twinpick::planner::testing::MakePlannerCell(extra_xml); }
 
-inline Vector7d ReadyQ() {
-  Vector7d q;
-  for (int j = 0; j < 7; ++j) q[j] = twin::kReadyPoseRad[j];
-  return q;
-}
+using ::twinpick::planner::testing::ReadyQ;
 
 inline bool InCollision(const Cell& c, const Vector7d& q, double margin_m) {
   kinematics::ArmKinematics::Frames f;

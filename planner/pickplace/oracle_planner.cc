@@ -118,6 +118,16 @@ OracleResult PlanOracle(const mjModel& m, const mjData& d, const twin::CellIndex
   for (const auto& candidate : candidates) {
     if (result.grasps_tried >= options.max_grasps_tried) break;
     ++result.grasps_tried;
+    // Cheap reachability pre-check (no collision, ~20 us): a grasp whose hand pose the arm
+    // cannot reach at all is not worth the coupled six-configuration QP.
+    t0 = Clock::now();
+    const diffik::IkResult reach = diffik::SolvePoseIk(kin, nullptr, q_ready, candidate.X_WH, options.diffik, 1e-3, 1e-2);
+    ik_s += Since(t0);
+    if (!reach.converged) {
+      last_failure = PlanFailure::kIk;
+      last_message = "grasp pose out of reach";
+      continue;
+    }
     diffik::PickPlaceSpec spec;
     spec.X_WH_pick = candidate.X_WH;
     spec.X_WO_pick = X_WO;

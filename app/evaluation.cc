@@ -101,11 +101,7 @@ TrialResult RunTrial(const EvaluationConfig& config, const twin::ObjectCatalog& 
     twin::DataPtr data = twin::MakeData(*model);
     mj_forward(model.get(), data.get());
     const auto exec = twin::ExecuteTrajectory(*model, *data, idx, plan.plan.planned, twin::ExecutorOptions{});
-    twin::JudgeTask task;
-    task.target_object = scene.target_object;
-    task.place_target_W_m = scene.place_target_W_m;
-    task.upright_axis_O = scene.objects[scene.target_object].descriptor.upright_axis_O;
-    verdict = twin::JudgeOutcome(*model, *data, idx, task, exec);
+    verdict = twin::JudgeOutcome(*model, *data, idx, JudgeTaskFor(scene, scene.target_object), exec);
   }
   t.outcome = OutcomeOf(verdict);
   t.message = verdict.reason;
@@ -115,9 +111,7 @@ TrialResult RunTrial(const EvaluationConfig& config, const twin::ObjectCatalog& 
 }  // namespace
 
 void EvaluationConfig::Validate() const {
-  const auto& names = PlannerNames();
-  if (std::find(names.begin(), names.end(), planner) == names.end())
-    throw twin::InputError("--planner", "planner", "unknown planner '" + planner + "'; use oracle or scripted");
+  CheckPlannerName(planner);
   if (scenario < 1 || scenario > 3) throw twin::InputError("--scenario", "scenario", "must be 1, 2 or 3");
   if (scenes < 1 || scenes > 100000) throw twin::InputError("--scenes", "scenes", "must be in [1, 100000]");
   if (out_dir.empty()) throw twin::InputError("--out", "out", "must name a folder");

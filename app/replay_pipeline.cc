@@ -120,11 +120,8 @@ ReplayOutcome ReplayAndRecord(const ReplayRequest& request, std::ostream& progre
   }
 
   // Judge.
-  twin::JudgeTask task;
-  task.target_object = request.plan.meta.target_object;
-  task.place_target_W_m = request.scene.place_target_W_m;
-  task.upright_axis_O = request.scene.objects[task.target_object].descriptor.upright_axis_O;
-  const twin::Verdict verdict = twin::JudgeOutcome(m, *data, idx, task, exec);
+  const twin::Verdict verdict =
+      twin::JudgeOutcome(m, *data, idx, JudgeTaskFor(request.scene, request.plan.meta.target_object), exec);
 
   // Assemble the log.
   const auto t_write = Clock::now();
@@ -165,6 +162,14 @@ ReplayOutcome ReplayAndRecord(const ReplayRequest& request, std::ostream& progre
              << recorder->gl_backend() << "\n";
   }
   return out;
+}
+
+twin::JudgeTask JudgeTaskFor(const twin::Scene& scene, int target_object) {
+  twin::JudgeTask task;
+  task.target_object = target_object;
+  task.place_target_W_m = scene.place_target_W_m;
+  task.upright_axis_O = scene.objects.at(static_cast<size_t>(target_object)).descriptor.upright_axis_O;
+  return task;
 }
 
 void PrintVerdict(const ReplayOutcome& outcome, std::ostream& out) {

@@ -5,6 +5,7 @@
 #include <ostream>
 #include <string>
 
+#include "twin/judge.h"
 #include "twin/scene.h"
 #include "twin/trajectory_log.h"
 
@@ -37,6 +38,10 @@ struct ReplayOutcome {
 // Throws twin::InputError for a plan that does not fit the scene (joint count, limits, NaN,
 // time order, target index, model hash of another scene); nothing is written then.
 ReplayOutcome ReplayAndRecord(const ReplayRequest& request, std::ostream& progress);
+
+// What the judge checks for a scene's object: the scene's place target and the object's
+// upright axis.
+twin::JudgeTask JudgeTaskFor(const twin::Scene& scene, int target_object);
 
 // One paragraph for the operator: verdict, reason, findings, where the files are.
 void PrintVerdict(const ReplayOutcome& outcome, std::ostream& out);

@@ -16,10 +16,14 @@ const std::vector<std::string>& PlannerNames() {
   return names;
 }
 
-ScenePlan PlanScene(const std::string& planner, const twin::Scene& scene) {
+void CheckPlannerName(const std::string& name) {
   const auto& names = PlannerNames();
-  if (std::find(names.begin(), names.end(), planner) == names.end())
-    throw twin::InputError("--planner", "planner", "unknown planner '" + planner + "'; use oracle or scripted");
+  if (std::find(names.begin(), names.end(), name) == names.end())
+    throw twin::InputError("--planner", "planner", "unknown planner '" + name + "'; use oracle or scripted");
+}
+
+ScenePlan PlanScene(const std::string& planner, const twin::Scene& scene) {
+  CheckPlannerName(planner);
   // The scene's model in its rest state, the arm at ready.
   twin::ModelPtr model = twin::LoadSceneModel(scene, twin::MjcfDir());
   const twin::CellIndex idx = twin::CellIndex::Resolve(*model);

@@ -12,6 +12,9 @@ namespace twinpick::app {
 // Planners known to the CLI.
 const std::vector<std::string>& PlannerNames();  // {"oracle", "scripted"}
 
+// Throws twin::InputError("--planner", ...) unless name is one of PlannerNames().
+void CheckPlannerName(const std::string& name);
+
 struct ScenePlan {
   bool ok = false;
   std::string failure;        // "" when ok, else a failure class: "no grasp", "IK", "trajectory", "PRM"

@@ -128,6 +128,8 @@ CellIndex CellIndex::Resolve(const mjModel& m) {
     if (b < 0) break;
     idx.obstacle_bodies.push_back(b);
   }
+  for (int b = 1; b < m.nbody; ++b)
+    if (idx.IsRobotBody(m, b)) idx.robot_bodies.push_back(b);
   return idx;
 }
 

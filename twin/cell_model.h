@@ -39,6 +39,7 @@ struct CellIndex {
   int overview_camera = -1;
   std::vector<int> object_bodies;    // bodies "obj_<i>" in index order
   std::vector<int> obstacle_bodies;  // bodies "obstacle_<i>"
+  std::vector<int> robot_bodies;     // every arm (panda_link*) and gripper (gripper_*) body
 
   // Resolve every name; throws InputError("<model>", name, ...) when one is missing.
   static CellIndex Resolve(const mjModel& m);

@@ -8,8 +8,8 @@ std::array<double, 7> ArmGravityTorques(const mjModel& m, mjData& d, const CellI
   std::array<double, 7> tau{};
   std::vector<mjtNum> jacp(3 * static_cast<size_t>(m.nv));
   // Sum the gravity load of each robot body, mapped through its COM Jacobian.
-  for (int b = 1; b < m.nbody; ++b) {
-    if (!idx.IsRobotBody(m, b) || m.body_mass[b] <= 0) continue;
+  for (int b : idx.robot_bodies) {
+    if (m.body_mass[b] <= 0) continue;
     mj_jacBodyCom(&m, &d, jacp.data(), nullptr, b);
     for (int j = 0; j < 7; ++j) {
       const int dof = idx.arm_dof[j];

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "planner/scripted/scripted_pick_place.h"
+#include "tests/app/run_twinpick.h"
 #include "twin/cell_model.h"
 #include "twin/data_paths.h"
 #include "twin/object_catalog.h"
@@ -24,22 +25,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int exit_code = -1;
-  std::string output;  // stdout + stderr
-};
-
-// Run the twinpick binary with arguments (and an optional environment prefix).
-RunResult RunTwinpick(const std::string& args, const std::string& env = "") {
-  const std::string cmd = env + " " + TWINPICK_TWINPICK_EXE + " " + args + " 2>&1";
-  RunResult r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), pipe) != nullptr) r.output += buf.data();
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using testing::RunResult;
+using testing::RunTwinpick;
 
 bool DirIsEmpty(const fs::path& p) { return !fs::exists(p) || fs::is_empty(p); }
 

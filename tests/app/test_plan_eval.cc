@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tests/app/run_twinpick.h"
 #include "twin/trajectory_log_io.h"
 
 namespace twinpick {
@@ -18,20 +19,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int exit_code = -1;
-  std::string output;
-};
-
-CliRun Twinpick(const std::string& args) {
-  CliRun r;
-  FILE* pipe = popen((std::string(TWINPICK_TWINPICK_EXE) + " " + args + " 2>&1").c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), pipe) != nullptr) r.output += buf.data();
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using CliRun = testing::RunResult;
+inline CliRun Twinpick(const std::string& args) { return testing::RunTwinpick(args); }
 
 fs::path TempDir(const std::string& name) {
   const fs::path p = fs::temp_directory_path() / ("twinpick_" + name + "_" + std::to_string(::getpid()));

@@ -1,0 +1,28 @@
+#pragma once
+// Test helper: run the real twinpick binary and capture its exit code and output.
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <string>
+
+namespace twinpick::testing {
+
+struct RunResult {
+  int exit_code = -1;
+  std::string output;  // stdout + stderr
+};
+
+// Run the twinpick binary with arguments (and an optional environment prefix "VAR=value").
+inline RunResult RunTwinpick(const std::string& args, const std::string& env = "") {
+  const std::string cmd = env + " " + TWINPICK_TWINPICK_EXE + " " + args + " 2>&1";
+  RunResult r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), pipe) != nullptr) r.output += buf.data();
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+}  // namespace twinpick::testing

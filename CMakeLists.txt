@@ -9,6 +9,8 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 add_compile_options(-Wall -Wextra -Wpedantic)
+# Link only the shared libraries a binary really uses (keeps LibTorch out of tests that do not need it).
+add_link_options(-Wl,--as-needed)
 
 option(TWINPICK_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TWINPICK_BUILD_BENCHMARKS "Build the Google Benchmark harness" ON)

@@ -15,5 +15,10 @@ void RegisterDemoCommand(CLI::App& app, int& exit_code);
 void RegisterObjectsCommand(CLI::App& app, int& exit_code);
 void RegisterPlanCommand(CLI::App& app, int& exit_code);
 void RegisterEvalCommand(CLI::App& app, int& exit_code);
+void RegisterDatagenCommand(CLI::App& app, int& exit_code);
+void RegisterTrainCommand(CLI::App& app, int& exit_code);
+void RegisterGraspEvalCommand(CLI::App& app, int& exit_code);
+void RegisterValidateCommand(CLI::App& app, int& exit_code);
+void RegisterPreflightCommand(CLI::App& app, int& exit_code);
 
 }  // namespace twinpick::app

@@ -27,6 +27,11 @@ int main(int argc, char** argv) {
   twinpick::app::RegisterPlanCommand(app, exit_code);
   twinpick::app::RegisterEvalCommand(app, exit_code);
   twinpick::app::RegisterObjectsCommand(app, exit_code);
+  twinpick::app::RegisterDatagenCommand(app, exit_code);
+  twinpick::app::RegisterTrainCommand(app, exit_code);
+  twinpick::app::RegisterGraspEvalCommand(app, exit_code);
+  twinpick::app::RegisterValidateCommand(app, exit_code);
+  twinpick::app::RegisterPreflightCommand(app, exit_code);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,91 @@
+#pragma once
+// The paper's networks (FACTS §1) behind a LibTorch-free interface: a VGN-style 3D encoder over the
+// two 40^3 TSDF channels with per-voxel FF heads (validness, GRS, rotation, width) and a 128-wide
+// scene embedding, and the SE(3) diffusion model that maps (hand pose, step k, GRS bin, scene
+// embedding) to the hand's denoising twist. The maths of the noise process: docs/diffusion.md.
+//
+// Twists: V = [w; v] (6), w the angular velocity in world axes, v the TCP point's linear velocity
+// in world axes (the same convention as kinematics::ArmKinematics' TCP Jacobian), applied for
+// dt = 1 s per denoising step (ApplyTwist). Poses are the TCP frame H in world W; the networks
+// see them relative to the volume centre (world axes, origin at TsdfGrid::Centre_W()).
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "planner/perception/tsdf.h"
+
+namespace twinpick::planner::learning {
+
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+inline constexpr int kModelFormatVersion = 1;
+inline constexpr int kDiffusionSteps = 100;   // K
+inline constexpr int kSceneEmbeddingSize = 128;
+
+// The encoder's per-voxel outputs (side^3 each, TsdfGrid's index order) and the scene embedding.
+struct DetectorVolumes {
+  int side = perception::kTsdfSide;
+  Eigen::Vector3d origin_W_m = Eigen::Vector3d::Zero();  // same cube as the input volumes
+  double voxel_m = perception::kTsdfVoxel_m;
+  std::vector<float> validness;       // probability in [0, 1]
+  std::vector<float> grs_N;           // predicted gravity rejection score [N]
+  std::vector<float> quat_wxyz;       // 4 per voxel: unit quaternion of R_WH
+  std::vector<float> width_m;         // opening [m]
+  std::vector<float> scene_embedding; // kSceneEmbeddingSize
+  Eigen::Vector3d Centre_W() const { return origin_W_m + Eigen::Vector3d::Constant(0.5 * side * voxel_m); }
+};
+
+// What a weights file says about itself (written by `twinpick train`, shown in the model card).
+struct ModelInfo {
+  int format_version = kModelFormatVersion;
+  bool joint_training = true;         // false: the diffusion model was trained alone (ablation)
+  bool bin_conditioning = true;       // false: the GRS-bin input is always zero (ablation)
+  int epochs = 0;
+  std::int64_t training_samples = 0;
+  std::string dataset;                // dataset card's id
+};
+
+class GraspNetworks {
+ public:
+  // Loads a weights file written by `twinpick train`. Throws twin::InputError(path, field, ...) for
+  // a missing or unreadable file, a wrong format version, or tensors of the wrong shape.
+  static std::unique_ptr<GraspNetworks> Load(const std::string& path);
+  // Freshly initialised networks (deterministic from seed): for tests and as the start of training.
+  static std::unique_ptr<GraspNetworks> CreateUntrained(std::uint64_t seed);
+  virtual ~GraspNetworks() = default;
+
+  // Encoder + FF heads + scene embedding. Throws twin::InputError when the grids are not
+  // side^3 on the same cube.
+  virtual DetectorVolumes Detect(const perception::TsdfGrid& scene, const perception::TsdfGrid& target) const = 0;
+
+  // Denoising twists for a batch of hand poses at step k in [1, kDiffusionSteps] (k = K: pure
+  // noise, k = 1: the last step), conditioned on a GRS bin in [0, kNumGrsBins) or -1 (no bin). With
+  // a generator, the process's noise term for step k is added; without one, the deterministic part.
+  virtual std::vector<Vector6d> DenoisingTwists(const DetectorVolumes& volumes,
+                                                const std::vector<Eigen::Isometry3d>& X_WH, int k,
+                                                int grs_bin, std::mt19937_64* noise = nullptr) const = 0;
+
+  // Initial poses for the reverse process: the step-K distribution around the volume centre.
+  virtual std::vector<Eigen::Isometry3d> SampleInitialPoses(const DetectorVolumes& volumes, int count,
+                                                            std::mt19937_64& rng) const = 0;
+
+  virtual const ModelInfo& info() const = 0;
+};
+
+// X_WH moved by V for dt_s: R <- exp([w] dt) R, p <- p + v dt (rotation about the TCP point).
+Eigen::Isometry3d ApplyTwist(const Eigen::Isometry3d& X_WH, const Vector6d& V, double dt_s = 1.0);
+
+// The unconstrained reverse process (floating hand, no arm): K steps of DenoisingTwists +
+// ApplyTwist from SampleInitialPoses. Returns the final poses.
+std::vector<Eigen::Isometry3d> SampleGraspPoses(const GraspNetworks& nets, const DetectorVolumes& volumes,
+                                                int count, int grs_bin, std::mt19937_64& rng);
+
+// Default weights shipped with the project: AssetsDir() + "/models/grasp_networks.pt".
+std::string DefaultWeightsPath();
+
+}  // namespace twinpick::planner::learning

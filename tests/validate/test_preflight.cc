@@ -1,0 +1,174 @@
+// `twinpick preflight`: one self-contained HTML file with the verdict; the page checked in
+// headless Chromium (no console errors, the verdict element right, a non-blank screenshot).
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "tests/app/run_twinpick.h"
+#include "tests/validate/crafted_plans.h"
+#include "tests/validate/validate_fixture.h"
+
+namespace twinpick::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string ReadText(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// Two reports, made once: the oracle's plan planned now (approved), and the plan for scene A
+// validated against scene B (rejected).
+struct Reports {
+  std::string approved_dir, rejected_dir, approved_html, rejected_html;
+  RunResult approved_run, rejected_run;
+  static Reports& Get() {
+    static Reports* r = [] {
+      ValidateWorld& w = ValidateWorld::Get();
+      auto* p = new Reports();
+      const std::string video = " --width 320 --height 240 --fps 10";
+      p->approved_dir = w.dir + "/preflight_ok";
+      p->rejected_dir = w.dir + "/preflight_bad";
+      fs::create_directories(p->approved_dir);
+      fs::create_directories(p->rejected_dir);
+      p->approved_html = p->approved_dir + "/report.html";
+      p->rejected_html = p->rejected_dir + "/report.html";
+      p->approved_run = RunTwinpick("preflight --scene " + w.dir + "/scene_a.json -o " + p->approved_html + video);
+      // Rejected: the plan for scene A against scene B (no physics: the checks run, the twin is skipped).
+      p->rejected_run = RunTwinpick("preflight --scene " + w.SceneBFile() + " --plan " + w.dir + "/plan_a.json -o " +
+                                    p->rejected_html + video);
+      return p;
+    }();
+    return *r;
+  }
+};
+
+// The two files: exit codes, one file each, the verdict element, everything inline.
+void CheckReportFiles() {
+  Reports& r = Reports::Get();
+  EXPECT_EQ(r.approved_run.exit_code, 0) << r.approved_run.output;
+  EXPECT_EQ(r.rejected_run.exit_code, 1) << r.rejected_run.output;
+  for (const auto& dir : {r.approved_dir, r.rejected_dir}) {
+    size_t n = 0;
+    for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++n;
+    EXPECT_EQ(n, 1u) << dir;
+  }
+  const std::string ok = ReadText(r.approved_html), bad = ReadText(r.rejected_html);
+  EXPECT_NE(ok.find("id=\"verdict\" class=\"verdict approved\" data-verdict=\"approved\""), std::string::npos);
+  EXPECT_NE(bad.find("id=\"verdict\" class=\"verdict rejected\" data-verdict=\"rejected\""), std::string::npos);
+  // Self-contained: plots, keyframes, video inline; nothing fetched from outside.
+  EXPECT_NE(ok.find("<svg"), std::string::npos);
+  EXPECT_NE(ok.find("data:image/png;base64,"), std::string::npos);
+  EXPECT_NE(ok.find("data:video/mp4;base64,"), std::string::npos);
+  EXPECT_EQ(ok.find("http://"), ok.find("http://www.w3.org/2000/svg"));
+  EXPECT_EQ(ok.find("https://"), std::string::npos);
+  EXPECT_EQ(ok.find("<script"), std::string::npos);
+  EXPECT_NE(bad.find("recorded for another scene"), std::string::npos);
+  EXPECT_NE(bad.find("data-check=\"scene\" data-status=\"FAIL\""), std::string::npos);
+}
+
+TEST(Preflight, MalformedInputExitsTwoAndWritesNoReport) {
+  ValidateWorld& w = ValidateWorld::Get();
+  const std::string dir = w.dir + "/preflight_malformed";
+  fs::create_directories(dir);
+  std::ofstream(dir + "/bad.csv") << "t_s,q1\n";
+  const RunResult r = RunTwinpick("preflight --scene " + w.dir + "/scene_a.json --plan " + dir + "/bad.csv -o " + dir +
+                                  "/report.html");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_FALSE(fs::exists(dir + "/report.html"));
+}
+
+// ---- Headless Chromium ----
+
+bool HaveChromium() { return std::system("command -v chromium >/dev/null 2>&1") == 0; }
+
+struct PageCheck {
+  std::string console;  // Chromium's console lines (errors and any other message)
+  std::string dom;
+  cv::Mat screenshot;
+};
+
+// One Chromium run per page: the DOM after load (--dump-dom, stdout), a screenshot, and the
+// console logged to stderr; all pages at once (Chromium's ~4 s start-up is mostly waiting).
+std::vector<PageCheck> LoadInChromium(const std::vector<std::string>& pages) {
+  std::vector<std::thread> runs;
+  for (size_t i = 0; i < pages.size(); ++i) {
+    const std::string work = pages[i] + ".chromium";
+    fs::create_directories(work);
+    const std::string flags = "--headless --no-sandbox --disable-gpu --no-first-run --user-data-dir=" + work;
+    const std::string url = "file://" + fs::absolute(pages[i]).string();
+    runs.emplace_back([=] {
+      std::system(("chromium " + flags + " --enable-logging=stderr --v=0 --window-size=1280,1400 --screenshot=" + work +
+                   "/shot.png --dump-dom " + url + " >" + work + "/dom.html 2>" + work + "/console.log").c_str());
+    });
+  }
+  for (auto& t : runs) t.join();
+  std::vector<PageCheck> out(pages.size());
+  for (size_t i = 0; i < pages.size(); ++i) {
+    const std::string work = pages[i] + ".chromium";
+    std::istringstream lines(ReadText(work + "/console.log"));
+    for (std::string line; std::getline(lines, line);)
+      if (line.find("CONSOLE") != std::string::npos || line.find("Uncaught") != std::string::npos)
+        out[i].console += line + "\n";
+    out[i].screenshot = cv::imread(work + "/shot.png", cv::IMREAD_COLOR);
+    out[i].dom = ReadText(work + "/dom.html");
+  }
+  return out;
+}
+
+// The approved report, the rejected one, and a control page with deliberate console errors.
+const std::vector<PageCheck>& ChromiumPages() {
+  static const std::vector<PageCheck> pages = [] {
+    Reports& r = Reports::Get();
+    const std::string control = ValidateWorld::Get().dir + "/control.html";
+    std::ofstream(control) << "<html><body><p>x</p><script>console.error('deliberate'); nosuchfn();</script></body></html>";
+    return LoadInChromium({r.approved_html, r.rejected_html, control});
+  }();
+  return pages;
+}
+
+// Pixels within 40 of an RGB colour.
+int CountColour(const cv::Mat& bgr, int r, int g, int b) {
+  cv::Mat mask;
+  cv::inRange(bgr, cv::Scalar(std::max(0, b - 40), std::max(0, g - 40), std::max(0, r - 40)),
+              cv::Scalar(std::min(255, b + 40), std::min(255, g + 40), std::min(255, r + 40)), mask);
+  return cv::countNonZero(mask);
+}
+
+// One test (ctest runs each test in its own process: the two preflight runs are made once).
+TEST(Preflight, WritesOneSelfContainedHtmlThatLoadsCleanlyInChromium) {
+  CheckReportFiles();
+  if (!HaveChromium()) GTEST_SKIP() << "chromium not installed (apt-get install chromium): headless page checks skipped";
+  const std::vector<PageCheck>& pages = ChromiumPages();
+  // The detector itself: the control page's console error must be caught.
+  EXPECT_NE(pages.at(2).console.find("deliberate"), std::string::npos) << pages.at(2).console;
+  struct Case {
+    size_t page;
+    std::string word;
+    int r, g, b;  // banner colour
+  };
+  for (const Case& c : {Case{0, "approved", 0x1e, 0x8e, 0x3e}, Case{1, "rejected", 0xc5, 0x22, 0x1f}}) {
+    const PageCheck& p = pages.at(c.page);
+    EXPECT_EQ(p.console, "") << c.word << ": console messages";
+    EXPECT_NE(p.dom.find("id=\"verdict\""), std::string::npos) << c.word;
+    EXPECT_NE(p.dom.find("data-verdict=\"" + c.word + "\""), std::string::npos) << c.word;
+    ASSERT_FALSE(p.screenshot.empty()) << c.word << ": no screenshot";
+    cv::Scalar mean, stddev;
+    cv::meanStdDev(p.screenshot, mean, stddev);
+    EXPECT_GT(stddev[0] + stddev[1] + stddev[2], 15.0) << c.word << ": blank screenshot";
+    EXPECT_GT(CountColour(p.screenshot, c.r, c.g, c.b), 5000) << c.word << ": verdict banner not visible";
+  }
+}
+
+}  // namespace
+}  // namespace twinpick::testing

@@ -1,15 +1,62 @@
-// `twinpick datagen`: placeholder registration while the command is being written (replaced by its owner).
+// `twinpick datagen`: grasp-learning samples from the twin (app/datagen.h, docs/datagen.md).
 #include <iostream>
+#include <memory>
 
 #include "app/commands.h"
+#include "app/datagen.h"
+#include "twin/input_error.h"
 
 namespace twinpick::app {
+namespace {
+
+// "i/N" -> (i, N); InputError naming --shard otherwise.
+void ParseShard(const std::string& text, int* index, int* count) {
+  const size_t slash = text.find('/');
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument("no slash");
+    size_t used_i = 0, used_n = 0;
+    *index = std::stoi(text.substr(0, slash), &used_i);
+    *count = std::stoi(text.substr(slash + 1), &used_n);
+    if (used_i != slash || used_n != text.size() - slash - 1) throw std::invalid_argument("trailing characters");
+  } catch (const std::exception&) {
+    throw twin::InputError("--shard", "shard", "must be i/N (e.g. 0/4), got '" + text + "'");
+  }
+}
+
+}  // namespace
 
 void RegisterDatagenCommand(CLI::App& app, int& exit_code) {
-  CLI::App* cmd = app.add_subcommand("datagen", "Generate grasp-learning data from the twin (in development)");
-  cmd->callback([&exit_code] {
-    std::cerr << "twinpick datagen: not available yet\n";
-    exit_code = kExitBadInput;
+  CLI::App* cmd = app.add_subcommand("datagen", "Generate grasp-learning data (TSDF volumes + grasp labels) from the twin");
+  cmd->footer(
+      "Scene i (0 <= i < --scenes) has seed S + i and scenario 1 + i % 2; it is generated with the\n"
+      "training objects, rendered from cam_pick, turned into the two TSDF volumes, labelled (per-object\n"
+      "grasp simulation cached in DIR/objects/<name>.json, projected into the scene) and written to\n"
+      "DIR/scene_<seed>.tpgs (docs/grasp_dataset.md). Existing scene files are skipped (resume); --shard i/N\n"
+      "takes the indices with i % N == shard. DIR/card.json and card.md are rewritten at the end.");
+  struct Flags {
+    DatagenOptions options;
+    std::string shard = "0/1";
+  };
+  auto flags = std::make_shared<Flags>();
+  cmd->add_option("--out", flags->options.out_dir, "output folder (created)")->required();
+  cmd->add_option("--scenes", flags->options.num_scenes, "number of scene indices, 1..1000000")->required();
+  cmd->add_option("--seed", flags->options.seed, "first scene seed (scene i: seed + i)")->capture_default_str();
+  cmd->add_option("--label-seed", flags->options.label_seed,
+                  "seed of the per-object grasp labels (DIR/objects/<name>.json), independent of --seed")
+      ->capture_default_str();
+  cmd->add_option("--shard", flags->shard, "i/N: this process takes the indices with index % N == i")->capture_default_str();
+  cmd->add_option("--object-set", flags->options.object_set, "train (default) or eval (held out)")->capture_default_str();
+  cmd->add_option("--candidates", flags->options.candidates_per_object,
+                  "antipodal candidates simulated per object (x 2 modes), 1..256; part of the label cache key")->capture_default_str();
+  cmd->callback([flags, &exit_code] {
+    DatagenOptions& o = flags->options;
+    ParseShard(flags->shard, &o.shard_index, &o.shard_count);
+    o.command_line = "twinpick datagen --out " + o.out_dir + " --scenes " + std::to_string(o.num_scenes) +
+                     " --seed " + std::to_string(o.seed) + " --label-seed " + std::to_string(o.label_seed) + " --shard " + flags->shard + " --object-set " +
+                     o.object_set + " --candidates " + std::to_string(o.candidates_per_object);
+    o.Validate();
+    const DatagenSummary summary = RunDatagen(o, std::cerr);
+    exit_code = summary.failed > 0 ? kExitTaskFailed : kExitOk;
   });
 }
 

@@ -1,34 +1,71 @@
-// `twinpick eval`: plan, execute and judge the target pick-and-place over many scenes.
+// `twinpick eval`: the clutter protocol over many scenes (or --merge: join evaluation folders).
 #include <iostream>
 
 #include "app/commands.h"
+#include "app/eval_merge.h"
 #include "app/evaluation.h"
 #include "app/replay_pipeline.h"
+#include "twin/input_error.h"
 
 namespace twinpick::app {
 
 void RegisterEvalCommand(CLI::App& app, int& exit_code) {
-  auto* cmd = app.add_subcommand("eval", "Plan + execute + judge the target pick over many scenes; results table");
+  auto* cmd = app.add_subcommand("eval", "Clutter-protocol evaluation of a planner over many scenes; results table");
   cmd->footer(
-      "For seeds S .. S+M-1: generate the scene, plan the target's pick-and-place, execute it in the twin,\n"
-      "judge it, classify failures (no grasp, IK, trajectory, PRM, drop, tipped, not on rack, off target,\n"
-      "robot contact). Writes OUT/results.md and OUT/results.json; OUT/checkpoint.jsonl lets the same\n"
-      "command resume after an interruption. Exit 0 when it ran (whatever the success rate), 2 bad input.");
+      "For scenes k = 0 .. M-1 (seed S+k, 1-5 held-out objects): plan the pick-and-place of the object with\n"
+      "the highest centroid, execute it in the twin with physics, judge it; a placed object is removed, the\n"
+      "rest re-settle and the next target is planned; 2 consecutive failures end a scene. SR = successes /\n"
+      "trials, CR = successes / objects. Failure classes: no candidate, invalid grasp, IK, trajectory, PRM,\n"
+      "drop, tipped, not on rack, off target, not released, robot contact, other (docs/results.md).\n"
+      "Writes OUT/results.md, OUT/results.json, OUT/time_histogram.png; OUT/checkpoint.jsonl resumes the\n"
+      "same command after an interruption. --shard i/N runs the scenes k with k % N == i; join the shards'\n"
+      "folders (and other evaluations, e.g. the other planner) with: twinpick eval --merge DIR... --out OUT.\n"
+      "Exit 0 when it ran (whatever the success ratio), 2 bad input.");
   auto config = std::make_shared<EvaluationConfig>();
-  cmd->add_option("--planner", config->planner, "oracle or scripted")->capture_default_str();
+  auto shard = std::make_shared<std::string>("0/1");
+  auto merge = std::make_shared<std::vector<std::string>>();
+  cmd->add_option("--planner", config->planner, "oracle, scripted, diffusion or baseline")->capture_default_str();
   cmd->add_option("--scenario", config->scenario, "1 centre, 2 far pick, 3 obstacles beside the rack")->capture_default_str();
-  cmd->add_option("--scenes", config->scenes, "number of scenes M")->capture_default_str();
+  cmd->add_option("--scenes", config->scenes, "number of scenes M, in [1, 100000]")->capture_default_str();
   cmd->add_option("--seed", config->seed, "first seed S")->capture_default_str();
-  cmd->add_option("--out", config->out_dir, "results folder (default: recordings/eval_<planner>_s<N>_seed<S>_n<M>)");
-  cmd->add_flag("--record", config->record, "also write a run directory (log + CSV, no video) per trial");
-  cmd->callback([config, &exit_code]() {
-    if (config->out_dir.empty())
+  cmd->add_option("--min-objects", config->min_objects, "fewest objects per scene, in [1, 5]")->capture_default_str();
+  cmd->add_option("--max-objects", config->max_objects, "most objects per scene, in [--min-objects, 5]")->capture_default_str();
+  cmd->add_option("--shard", *shard, "i/N: this run does the scenes k with k % N == i")->capture_default_str();
+  cmd->add_option("--out", config->out_dir,
+                  "results folder (default: recordings/eval_<planner>_s<N>_seed<S>_n<M>[_shard<i>of<N>])");
+  cmd->add_flag("--record", config->record, "also write a run directory (log + video) per trial under OUT/runs");
+  cmd->add_flag("--no-grs-sort", config->no_grs_sort, "ablation (diffusion): survivors not sorted by GRS");
+  cmd->add_flag("--no-valid-mask", config->no_valid_mask, "ablation (diffusion): no validness mask");
+  cmd->add_flag("--no-bin-conditioning", config->no_bin_conditioning, "ablation (diffusion): no GRS-bin conditioning");
+  cmd->add_option("--weights", config->weights, "network weights file (diffusion / baseline), e.g. the detector-free model");
+  cmd->add_flag("--preplace-refine", config->preplace_refine,
+                "re-estimate the object's pose in the hand at the rack camera and re-solve the place");
+  cmd->add_option("--merge", *merge, "join these evaluation folders into --out instead of running")->expected(1, -1);
+  cmd->callback([config, shard, merge, &exit_code]() {
+    if (!merge->empty()) {
+      if (config->out_dir.empty()) throw twin::InputError("--out", "out", "--merge needs --out, the merged folder");
+      const auto groups = MergeEvaluations(*merge);
+      WriteMergedResults(config->out_dir, groups);
+      std::cout << SummaryTableHeader();
+      for (const auto& g : groups)
+        std::cout << SummaryTableRow(g.config.Label() + (g.complete ? "" : " (INCOMPLETE)"), Summarise(g.trials));
+      std::cout << "\nmerged " << merge->size() << " folder(s) into " << groups.size() << " evaluation(s): "
+                << config->out_dir << "/results.md\n";
+      exit_code = kExitOk;
+      return;
+    }
+    ParseShard(*shard, config.get());
+    if (config->out_dir.empty()) {
       config->out_dir = DefaultRecordingsDir() + "/eval_" + config->planner + "_s" + std::to_string(config->scenario) +
                         "_seed" + std::to_string(config->seed) + "_n" + std::to_string(config->scenes);
-    std::cerr << "twinpick eval: planner " << config->planner << ", scenario " << config->scenario << ", "
-              << config->scenes << " scene(s) from seed " << config->seed << " -> " << config->out_dir << "\n";
+      if (config->shard_count > 1)
+        config->out_dir += "_shard" + std::to_string(config->shard_index) + "of" + std::to_string(config->shard_count);
+    }
+    config->Validate();
+    std::cerr << "twinpick eval: " << config->Label() << ", " << config->scenes << " scene(s) from seed " << config->seed
+              << (config->shard_count > 1 ? ", shard " + *shard : std::string()) << " -> " << config->out_dir << "\n";
     const auto trials = RunEvaluation(*config, std::cerr);
-    std::cout << SummaryMarkdown(*config, trials).substr(0, 2000);
+    std::cout << SummaryTableHeader() << SummaryTableRow(config->Label(), Summarise(trials));
     std::cout << "\nresults: " << config->out_dir << "/results.md\n";
     exit_code = kExitOk;
   });

@@ -1,15 +1,67 @@
-// `twinpick grasp-eval`: placeholder registration while the command is being written (replaced by its owner).
+// `twinpick grasp-eval`: the floating-hand grasp benchmark of the FF or the diffusion detector.
 #include <iostream>
+#include <memory>
 
 #include "app/commands.h"
+#include "app/grasp_evaluation.h"
+#include "app/replay_pipeline.h"
+#include "planner/learning/grasp_networks.h"
+#include "twin/input_error.h"
 
 namespace twinpick::app {
 
 void RegisterGraspEvalCommand(CLI::App& app, int& exit_code) {
-  CLI::App* cmd = app.add_subcommand("grasp-eval", "Floating-hand grasp evaluation (in development)");
-  cmd->callback([&exit_code] {
-    std::cerr << "twinpick grasp-eval: not available yet\n";
-    exit_code = kExitBadInput;
+  CLI::App* cmd = app.add_subcommand("grasp-eval", "Floating-hand grasp evaluation (VGN-like) of the FF or diffusion detector");
+  cmd->footer(
+      "For scenes k = 0 .. M-1 (seed S+k): 1-5 held-out objects (eval set) in the scenario-1 pick square;\n"
+      "cam_pick is rendered, both TSDF volumes are built around the target (highest centroid), the networks\n"
+      "detect, and ONE grasp is tried with the floating 2F-85 (no arm): ff = the best FF grasp by quality;\n"
+      "diffusion = --samples poses per GRS bin from the highest bin down, kept when the TCP voxel's validness\n"
+      ">= 0.5, the highest predicted GRS wins. Writes OUT/results.md, OUT/results.json; OUT/checkpoint.jsonl\n"
+      "resumes the same command. Exit 0 when it ran (whatever the success rate), 2 bad input. docs/grasp_eval.md");
+  auto config = std::make_shared<GraspEvalConfig>();
+  cmd->add_option("--detector", config->detector, "ff or diffusion")->required();
+  cmd->add_option("--scenes", config->scenes, "number of scenes M, in [1, 100000]")->capture_default_str();
+  cmd->add_option("--seed", config->seed, "first scene seed S")->capture_default_str();
+  cmd->add_option("--weights", config->weights, "network weights (default: assets/models/grasp_networks.pt)");
+  cmd->add_option("--out", config->out_dir, "results folder (default: recordings/grasp-eval-<detector>-s<S>-m<M>)");
+  cmd->add_option("--samples", config->samples, "diffusion: poses sampled per GRS bin, in [1, 4096]")->capture_default_str();
+  // Test-only: freshly initialised networks instead of a weights file (marked UNTRAINED everywhere).
+  cmd->add_option("--untrained-seed", config->untrained_seed, "")->group("");
+  cmd->callback([config, &exit_code]() {
+    if (config->untrained_seed < -1) {
+      throw twin::InputError("--untrained-seed", "untrained_seed", "must be >= 0");
+    }
+    if (config->Untrained() && !config->weights.empty()) {
+      throw twin::InputError("--untrained-seed", "untrained_seed", "cannot be combined with --weights");
+    }
+    if (config->out_dir.empty()) {
+      config->out_dir = DefaultRecordingsDir() + "/grasp-eval-" + config->detector + "-s" + std::to_string(config->seed) +
+                        "-m" + std::to_string(config->scenes);
+    }
+    config->Validate();
+
+    // The networks: trained weights, or (tests) untrained ones, said loudly.
+    std::unique_ptr<planner::learning::GraspNetworks> nets;
+    std::string label;
+    if (config->Untrained()) {
+      nets = planner::learning::GraspNetworks::CreateUntrained(static_cast<std::uint64_t>(config->untrained_seed));
+      label = "UNTRAINED (CreateUntrained seed " + std::to_string(config->untrained_seed) + ")";
+      std::cerr << "twinpick grasp-eval: WARNING: UNTRAINED networks (seed " << config->untrained_seed
+                << "): the results test the pipeline only\n";
+    } else {
+      nets = planner::learning::GraspNetworks::Load(config->WeightsPath());
+      label = config->WeightsPath();
+    }
+    std::cerr << "twinpick grasp-eval: " << config->detector << " detector, " << config->scenes << " scene(s) from seed "
+              << config->seed << ", networks " << label << "\n";
+
+    const auto trials = RunGraspEvaluation(*config, *nets, label, std::cerr);
+    const GraspEvalSummary s = SummariseGraspTrials(trials);
+    std::cout << "twinpick grasp-eval: " << config->detector << (config->Untrained() ? " (UNTRAINED networks)" : "") << ": "
+              << s.successes << "/" << s.trials << " successes (" << 100.0 * s.success_rate << " %); wrote "
+              << config->out_dir << "/results.md\n";
+    exit_code = kExitOk;
   });
 }
 

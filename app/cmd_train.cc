@@ -1,15 +1,167 @@
-// `twinpick train`: placeholder registration while the command is being written (replaced by its owner).
+// `twinpick train --data DIR --out PATH`: train the grasp networks on TPGS scene samples (joint
+// detector + diffusion loss, or the diffusion model alone), with checkpoints, resume and a report.
+#include <atomic>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "app/commands.h"
+#include "planner/grasp/grasp_dataset.h"
+#include "planner/learning/trainer.h"
+#include "planner/learning/validation.h"
+#include "twin/atomic_file.h"
+#include "twin/input_error.h"
 
 namespace twinpick::app {
 
+namespace {
+
+namespace fs = std::filesystem;
+namespace learning = planner::learning;
+
+std::atomic<bool> g_stop{false};
+extern "C" void OnSigint(int) { g_stop = true; }
+
+struct TrainFlags {
+  std::string data, out, checkpoint, report;
+  int epochs = 20, max_scenes = 0, val_samples = 8, val_sample_scenes = 60;
+  bool diffusion_only = false, no_bin_conditioning = false;
+  learning::TrainOptions opt;
+};
+
+// The dataset's id: "id" of DIR/dataset.json when present, else the folder name.
+std::string DatasetId(const std::string& dir, size_t scenes) {
+  const fs::path card = fs::path(dir) / "dataset.json";
+  if (fs::exists(card)) {
+    try {
+      std::ifstream in(card);
+      const nlohmann::json j = nlohmann::json::parse(in);
+      if (j.contains("id") && j["id"].is_string()) return j["id"].get<std::string>() + " (" + std::to_string(scenes) + " scenes)";
+    } catch (const std::exception&) {
+    }
+  }
+  return fs::path(dir).lexically_normal().filename().string() + " (" + std::to_string(scenes) + " scenes)";
+}
+
+std::string TermsJson(const learning::LossTerms& t) {
+  std::ostringstream s;
+  s << "{\"validness\": " << t.validness << ", \"grs\": " << t.grs << ", \"rotation\": " << t.rotation
+    << ", \"width\": " << t.width << ", \"diffusion\": " << t.diffusion << ", \"total\": " << t.total << "}";
+  return s.str();
+}
+
+int RunTrain(TrainFlags& f) {
+  learning::TrainOptions& opt = f.opt;
+  opt.epochs = f.epochs;
+  opt.joint = !f.diffusion_only;
+  opt.bin_conditioning = !f.no_bin_conditioning;
+  opt.out_path = f.out;
+  opt.checkpoint_path = f.checkpoint;
+  opt.Validate();
+  if (f.max_scenes < 0) throw twin::InputError("--max-scenes", "", "must be >= 0 (0: all)");
+  const fs::path out_dir = fs::path(f.out).parent_path();
+  if (!out_dir.empty() && !fs::is_directory(out_dir))
+    throw twin::InputError("--out", "", "folder '" + out_dir.string() + "' does not exist");
+
+  // The scene files: the checkpoint's when resuming, else the folder's (first --max-scenes).
+  std::vector<std::string> files = planner::grasp::ListGraspSamples(f.data);
+  const std::vector<std::string> ckpt_names = opt.resume ? learning::CheckpointSceneNames(opt.CheckpointPath())
+                                                         : std::vector<std::string>{};
+  if (!ckpt_names.empty()) {
+    const std::set<std::string> wanted(ckpt_names.begin(), ckpt_names.end());
+    std::vector<std::string> kept;
+    for (const auto& file : files)
+      if (wanted.count(fs::path(file).filename().string())) kept.push_back(file);
+    files = kept;
+  } else if (f.max_scenes > 0 && static_cast<int>(files.size()) > f.max_scenes) {
+    files.resize(f.max_scenes);
+  }
+  if (files.size() < 2) throw twin::InputError(f.data, "", "needs at least 2 scene samples (*.tpgs), found " +
+                                                              std::to_string(files.size()));
+  std::vector<learning::TrainingScene> scenes;
+  scenes.reserve(files.size());
+  for (size_t i = 0; i < files.size(); ++i) {
+    scenes.push_back(learning::MakeTrainingScene(planner::grasp::ReadGraspSample(files[i]),
+                                                 fs::path(files[i]).filename().string()));
+    if ((i + 1) % 200 == 0 || i + 1 == files.size())
+      std::cout << "loaded " << i + 1 << "/" << files.size() << " samples" << std::endl;
+  }
+  opt.dataset_id = DatasetId(f.data, scenes.size());
+
+  // Train; Ctrl-C stops at the next batch boundary with a checkpoint.
+  g_stop = false;
+  auto previous = std::signal(SIGINT, OnSigint);
+  const learning::TrainResult result = learning::Train(scenes, opt, std::cout, &g_stop);
+  std::signal(SIGINT, previous);
+  if (result.status == learning::TrainStatus::kInterrupted) return kExitTaskFailed;
+
+  // Validation figures with the written file (also checks that it loads).
+  const auto nets = learning::GraspNetworks::Load(f.out);
+  std::vector<const learning::TrainingScene*> val;
+  std::set<std::string> val_names(result.val_scenes.begin(), result.val_scenes.end());
+  for (const auto& s : scenes)
+    if (val_names.count(s.name)) val.push_back(&s);
+  const learning::ValidationFigures fig =
+      learning::ComputeValidationFigures(*nets, val, f.val_samples, f.val_sample_scenes, opt.seed + 7);
+  std::ostringstream report;
+  report << "{\n  \"weights\": \"" << f.out << "\",\n  \"dataset\": \"" << opt.dataset_id
+         << "\",\n  \"joint_training\": " << (opt.joint ? "true" : "false")
+         << ",\n  \"bin_conditioning\": " << (opt.bin_conditioning ? "true" : "false") << ",\n  \"epochs\": "
+         << opt.epochs << ",\n  \"train_scenes\": " << result.train_scenes.size() << ",\n  \"val_scenes\": "
+         << result.val_scenes.size() << ",\n  \"train_poses\": " << result.train_poses
+         << ",\n  \"wall_s_this_run\": " << result.wall_s << ",\n  \"history\": [";
+  double wall_total = 0;
+  for (size_t i = 0; i < result.history.size(); ++i) {
+    const auto& h = result.history[i];
+    wall_total += h.wall_s;
+    report << (i ? "," : "") << "\n    {\"epoch\": " << h.epoch << ", \"wall_s\": " << h.wall_s
+           << ", \"train\": " << TermsJson(h.train) << ", \"val\": " << TermsJson(h.val) << "}";
+  }
+  report << "\n  ],\n  \"wall_s_all_epochs\": " << wall_total << ",\n  \"validation\": "
+         << learning::ValidationFiguresJson(fig) << "\n}\n";
+  const std::string report_path = f.report.empty() ? f.out + ".report.json" : f.report;
+  twin::WriteFileAtomic(report_path, report.str());
+  std::cout << "validation: " << learning::ValidationFiguresJson(fig) << "\nreport " << report_path << std::endl;
+  return kExitOk;
+}
+
+}  // namespace
+
 void RegisterTrainCommand(CLI::App& app, int& exit_code) {
-  CLI::App* cmd = app.add_subcommand("train", "Train the grasp networks (in development)");
-  cmd->callback([&exit_code] {
-    std::cerr << "twinpick train: not available yet\n";
-    exit_code = kExitBadInput;
+  auto f = std::make_shared<TrainFlags>();
+  CLI::App* cmd = app.add_subcommand("train", "Train the grasp networks (detector + SE(3) diffusion) on TPGS samples");
+  cmd->add_option("--data", f->data, "folder of scene samples (*.tpgs, `twinpick datagen`)")->required();
+  cmd->add_option("--out", f->out, "weights file to write (atomically)")->required();
+  cmd->add_option("--epochs", f->epochs, "epochs, [1, 10000] (default 20)");
+  cmd->add_flag("--diffusion-only", f->diffusion_only, "train the diffusion model alone (ablation: no detector loss)");
+  cmd->add_flag("--no-bin-conditioning", f->no_bin_conditioning, "ablation: the GRS-bin input is always zero");
+  cmd->add_flag("--resume", f->opt.resume, "continue from the checkpoint (same scenes, model, optimiser, position)");
+  cmd->add_option("--val-fraction", f->opt.val_fraction, "share of scenes held out for validation, (0, 0.5] (default 0.1)");
+  cmd->add_option("--seed", f->opt.seed, "seed of the initialisation, split and noise (default 1)");
+  cmd->add_option("--threads", f->opt.threads, "LibTorch intra-op threads, [1, 64] (default 2)");
+  cmd->add_option("--checkpoint", f->checkpoint, "checkpoint file (default: <out>.ckpt)");
+  cmd->add_option("--report", f->report, "JSON report (default: <out>.report.json)");
+  cmd->add_option("--batch", f->opt.batch_scenes, "scenes per batch, [1, 64] (default 4)");
+  cmd->add_option("--lr", f->opt.learning_rate, "Adam learning rate, (0, 1) (default 5e-4)");
+  cmd->add_option("--poses-per-scene", f->opt.poses_per_scene, "diffusion draws per scene and batch (default 16)");
+  cmd->add_option("--max-scenes", f->max_scenes, "use the first N samples only (0: all)");
+  cmd->add_option("--max-batches", f->opt.max_batches_per_epoch, "batches per epoch at most (0: all)");
+  cmd->add_option("--progress-every", f->opt.progress_every, "batches per progress line (default 10)");
+  cmd->add_option("--val-samples", f->val_samples, "SampleGraspPoses outputs per validation scene (default 8)");
+  cmd->callback([f, &exit_code] {
+    try {
+      exit_code = RunTrain(*f);
+    } catch (const twin::InputError& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      exit_code = kExitBadInput;
+    }
   });
 }
 

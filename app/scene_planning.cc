@@ -1,28 +1,78 @@
 #include "app/scene_planning.h"
 
 #include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
 
+#include "app/perception_frame.h"
+#include "planner/learning/grasp_networks.h"
 #include "planner/pickplace/oracle_planner.h"
 #include "planner/scripted/scripted_pick_place.h"
 #include "twin/cell_model.h"
 #include "twin/data_paths.h"
 #include "twin/gripper_state.h"
 #include "twin/input_error.h"
+#include "twin/render/offscreen_renderer.h"
 
 namespace twinpick::app {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Networks loaded once per process, keyed by weights path (or the untrained seed).
+struct LoadedNetworks {
+  std::shared_ptr<const planner::learning::GraspNetworks> nets;
+  std::string label;
+};
+LoadedNetworks CachedNetworks(const PlanSceneOptions& o, double* load_s) {
+  static std::mutex mutex;
+  static std::map<std::string, LoadedNetworks> cache;
+  std::string path = o.weights_path;
+  if (path.empty() && std::filesystem::exists(planner::learning::DefaultWeightsPath()))
+    path = planner::learning::DefaultWeightsPath();
+  const std::string key = path.empty() ? "untrained:" + std::to_string(o.untrained_seed) : path;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto it = cache.find(key);
+  *load_s = 0.0;
+  if (it == cache.end()) {
+    const auto t0 = Clock::now();
+    LoadedNetworks n;
+    if (path.empty()) {
+      n.nets = planner::learning::GraspNetworks::CreateUntrained(o.untrained_seed);
+      n.label = "untrained (seed " + std::to_string(o.untrained_seed) + ")";
+    } else {
+      n.nets = planner::learning::GraspNetworks::Load(path);
+      n.label = "weights " + path;
+    }
+    *load_s = Since(t0);
+    it = cache.emplace(key, n).first;
+  }
+  return it->second;
+}
+
+}  // namespace
 
 const std::vector<std::string>& PlannerNames() {
-  static const std::vector<std::string> names = {"oracle", "scripted"};
+  static const std::vector<std::string> names = {"oracle", "scripted", "diffusion", "baseline"};
   return names;
 }
 
 void CheckPlannerName(const std::string& name) {
   const auto& names = PlannerNames();
   if (std::find(names.begin(), names.end(), name) == names.end())
-    throw twin::InputError("--planner", "planner", "unknown planner '" + name + "'; use oracle or scripted");
+    throw twin::InputError("--planner", "planner",
+                           "unknown planner '" + name + "'; use oracle, scripted, diffusion or baseline");
 }
 
 ScenePlan PlanScene(const std::string& planner, const twin::Scene& scene) {
+  return PlanScene(planner, scene, PlanSceneOptions{});
+}
+
+ScenePlan PlanScene(const std::string& planner, const twin::Scene& scene, const PlanSceneOptions& options) {
   CheckPlannerName(planner);
   // The scene's model in its rest state, the arm at ready.
   twin::ModelPtr model = twin::LoadSceneModel(scene, twin::MjcfDir());
@@ -45,13 +95,50 @@ ScenePlan PlanScene(const std::string& planner, const twin::Scene& scene) {
     out.message = r.message;
     out.plan.planned = r.plan;
     for (const auto& [k, v] : r.timings_s) meta.timings_s["plan_" + k] = v;
-  } else {
+  } else if (planner == "scripted") {
     const auto r = planner::PlanScriptedPickPlace(*model, *data, idx, scene.target_object, scene.place_target_W_m);
     out.ok = r.ok;
     out.failure = r.ok ? "" : (r.grasp_width_m > 0.08 ? "no grasp" : "IK");
     out.message = r.message;
     out.plan.planned = r.plan;
     for (const auto& [k, v] : r.timings_s) meta.timings_s["plan_" + k] = v;
+  } else {
+    // Perception planners: networks (cached), cam_pick render -> TSDF input, plan.
+    double load_s = 0.0;
+    const LoadedNetworks nets = CachedNetworks(options, &load_s);
+    meta.timings_s["networks_load"] = load_s;
+    out.networks = nets.label;
+    mj_forward(model.get(), data.get());
+    auto t0 = Clock::now();
+    render::OffscreenRenderer renderer(*model, options.render_width_px, options.render_height_px);
+    meta.timings_s["renderer_setup"] = Since(t0);
+    t0 = Clock::now();
+    const planner::perception::PerceptionInput perception =
+        PerceiveTarget(renderer, *model, *data, scene.target_object);
+    const double perception_s = Since(t0);
+    meta.timings_s["perception"] = perception_s;
+    planner::pickplace::PickPlaceRequest request;
+    request.model = model.get();
+    request.data = data.get();
+    request.idx = &idx;
+    request.scene = &scene;
+    request.perception = &perception;
+    request.networks = nets.nets.get();
+    request.options = options.planner;
+    const auto r = planner::pickplace::MakePickPlacePlanner(planner)->Plan(request);
+    out.ok = r.ok;
+    out.failure = r.ok ? "" : planner::pickplace::ToString(r.failure);
+    out.message = r.message;
+    out.plan.planned = r.plan;
+    out.candidates = r.candidates;
+    out.survivors = r.survivors;
+    out.pick_trajectory_solves = r.pick_trajectory_solves;
+    out.place_trajectory_solves = r.place_trajectory_solves;
+    out.trajectory_ik_s = r.trajectory_ik_s;
+    out.grs_bin_used = r.grs_bin_used;
+    out.configs = r.chosen.configs;
+    for (const auto& [k, v] : r.timings_s) meta.timings_s["plan_" + k] = v;
+    meta.timings_s["pipeline_total"] = perception_s + r.timings_s.at("total");
   }
   return out;
 }

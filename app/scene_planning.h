@@ -1,28 +1,60 @@
 #pragma once
 // Plan a pick-and-place for a scene with a named planner, and package the result as a plan
 // log (metadata + planned trajectory) that `replay` executes. Shared by demo, plan and eval.
+// "oracle" and "scripted" plan from ground truth; "diffusion" and "baseline" (issue 5) plan from
+// perception: PlanScene renders cam_pick (app/perception_frame.h), builds the TSDF input, loads
+// the networks once per process (cache) and runs planner::pickplace.
+#include <cstdint>
 #include <string>
 #include <vector>
 
+#include "planner/diffik/diffik.h"
+#include "planner/pickplace/pick_place_planner.h"
 #include "twin/scene.h"
 #include "twin/trajectory_log.h"
 
 namespace twinpick::app {
 
 // Planners known to the CLI.
-const std::vector<std::string>& PlannerNames();  // {"oracle", "scripted"}
+const std::vector<std::string>& PlannerNames();  // {"oracle", "scripted", "diffusion", "baseline"}
 
 // Throws twin::InputError("--planner", ...) unless name is one of PlannerNames().
 void CheckPlannerName(const std::string& name);
 
 struct ScenePlan {
   bool ok = false;
-  std::string failure;        // "" when ok, else a failure class: "no grasp", "IK", "trajectory", "PRM"
+  // "" when ok, else a failure class: oracle/scripted "no grasp", "IK", "trajectory", "PRM";
+  // diffusion/baseline "no candidate", "invalid grasp", "IK", "trajectory", "PRM".
+  std::string failure;
   std::string message;
   twin::TrajectoryLog plan;   // meta filled (planner, version, model hash, seed, scenario, target, timings)
+  // diffusion/baseline only (0 otherwise): the planner's counts.
+  int candidates = 0;
+  int survivors = 0;
+  int pick_trajectory_solves = 0;
+  int place_trajectory_solves = 0;
+  double trajectory_ik_s = 0.0;
+  int grs_bin_used = -1;
+  std::string networks;       // "weights <path>" or "untrained (seed N)"; "" for oracle/scripted
+  planner::diffik::PickPlaceConfigurations configs;  // the chosen six configurations (for pre-place refinement)
 };
 
-// Throws twin::InputError for an unknown planner name.
+// Options of the perception planners (the ground-truth planners ignore them).
+struct PlanSceneOptions {
+  planner::pickplace::PlannerOptions planner;  // place target, ablations, batch, ...
+  // Weights file; "" = planner::learning::DefaultWeightsPath() when that file exists, else
+  // untrained networks (CreateUntrained(untrained_seed)), named so in ScenePlan::networks.
+  std::string weights_path;
+  std::uint64_t untrained_seed = 1;
+  int render_width_px = 640;   // cam_pick render size (640 x 480 gives the VGN f = 540 px)
+  int render_height_px = 480;
+};
+
+// Throws twin::InputError for an unknown planner name (or a weights file that cannot be loaded).
+// Timings in plan.meta.timings_s: "plan_<stage>" from the planner; for diffusion/baseline also
+// "perception" (render + TSDF), "networks_load" (0 when cached), "renderer_setup" and
+// "pipeline_total" = perception + plan_total (renderer setup and networks load excluded).
 ScenePlan PlanScene(const std::string& planner, const twin::Scene& scene);
+ScenePlan PlanScene(const std::string& planner, const twin::Scene& scene, const PlanSceneOptions& options);
 
 }  // namespace twinpick::app

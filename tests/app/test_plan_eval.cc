@@ -53,32 +53,109 @@ TEST(PlanCommand, UnknownPlannerIsBadInput) {
   fs::remove_all(dir);
 }
 
-TEST(EvalCommand, ClassifiesWritesTablesAndResumes) {
-  const fs::path dir = TempDir("eval");
-  const std::string args = "eval --planner scripted --scenario 1 --scenes 2 --seed 1 --out " + (dir / "e").string();
-  const CliRun first = Twinpick(args);
-  ASSERT_EQ(first.exit_code, 0) << first.output;
-  EXPECT_TRUE(fs::exists(dir / "e" / "results.md"));
-  std::ifstream in(dir / "e" / "results.json");
-  const nlohmann::json results = nlohmann::json::parse(in);
-  ASSERT_EQ(results["trials"].size(), 2u);
-  // Seed 1 of scenario 1 is the demo scene, which the scripted planner places; every outcome
-  // is one of the documented classes.
-  EXPECT_EQ(results["trials"][0]["outcome"], "success");
-  const std::set<std::string> classes = {"success", "no grasp", "IK", "trajectory", "PRM", "drop", "tipped",
-                                         "not on rack", "off target", "not released", "robot contact", "other"};
-  for (const auto& t : results["trials"]) EXPECT_TRUE(classes.count(t["outcome"].get<std::string>())) << t;
-  std::ifstream md(dir / "e" / "results.md");
+nlohmann::json ReadJson(const fs::path& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+std::string ReadText(const fs::path& path) {
+  std::ifstream in(path);
   std::stringstream text;
-  text << md.rdbuf();
-  EXPECT_NE(text.str().find("Success rate"), std::string::npos);
-  // A second run of the same command resumes from the checkpoint instead of re-running.
-  const CliRun again = Twinpick(args);
-  ASSERT_EQ(again.exit_code, 0) << again.output;
-  EXPECT_NE(again.output.find("resuming, 2 trial(s)"), std::string::npos) << again.output;
-  // Another configuration in the same folder is refused.
-  const CliRun other = Twinpick("eval --planner scripted --scenario 2 --scenes 2 --seed 1 --out " + (dir / "e").string());
+  text << in.rdbuf();
+  return text.str();
+}
+
+// What must agree between two runs of one evaluation (everything but wall times).
+nlohmann::json Outcomes(const nlohmann::json& results) {
+  nlohmann::json s = results["summary"];
+  for (const char* k : {"time_mean_s", "time_median_s", "time_p95_s", "trajectory_ik_mean_s"}) s.erase(k);
+  nlohmann::json trials = nlohmann::json::array();
+  for (const auto& t : results["trials"])
+    trials.push_back({t["scene_index"], t["trial"], t["target"], t["outcome"], t["objects_left"]});
+  return {{"summary", s}, {"trials", trials}};
+}
+
+// Two scenes of two objects each (scenario 1, oracle): the protocol runs, the shards merge to
+// the unsplit table, an interrupted run resumes, another configuration in the folder is refused.
+TEST(EvalCommand, ClutterProtocolShardsMergeAndResume) {
+  const fs::path dir = TempDir("eval");
+  const std::string base = "eval --planner oracle --scenario 1 --scenes 2 --seed 3 --min-objects 2 --max-objects 2";
+  const CliRun whole = Twinpick(base + " --out " + (dir / "whole").string());
+  ASSERT_EQ(whole.exit_code, 0) << whole.output;
+  EXPECT_NE(whole.output.find("scene 2/2"), std::string::npos) << whole.output;
+  EXPECT_NE(whole.output.find("running SR"), std::string::npos) << whole.output;
+  for (const char* f : {"results.md", "results.json", "time_histogram.png", "checkpoint.jsonl"})
+    EXPECT_TRUE(fs::exists(dir / "whole" / f)) << f;
+  const nlohmann::json results = ReadJson(dir / "whole" / "results.json");
+  EXPECT_EQ(results["summary"]["scenes"], 2);
+  EXPECT_EQ(results["summary"]["objects"], 4);
+  const int trials = results["summary"]["trials"].get<int>();
+  EXPECT_GE(trials, 2);
+  const std::set<std::string> classes = {"success", "no candidate", "invalid grasp", "IK", "trajectory", "PRM",
+                                         "drop", "tipped", "not on rack", "off target", "not released",
+                                         "robot contact", "other"};
+  for (const auto& t : results["trials"]) EXPECT_TRUE(classes.count(t["outcome"].get<std::string>())) << t;
+  EXPECT_NE(ReadText(dir / "whole" / "results.md").find("| SR % | CR % |"), std::string::npos);
+
+  // Two shards; the second is interrupted after its first trial, mid-write of the next, and the
+  // same command resumes it (mid-scene, from the checkpointed state).
+  for (const char* shard : {"0/2", "1/2"}) {
+    const CliRun r = Twinpick(base + " --shard " + shard + " --out " + (dir / ("shard" + std::string(1, shard[0]))).string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+  const nlohmann::json shard1 = ReadJson(dir / "shard1" / "results.json");
+  {
+    std::ifstream in(dir / "shard1" / "checkpoint.jsonl");
+    std::string header, first, second;
+    std::getline(in, header);
+    std::getline(in, first);
+    std::getline(in, second);
+    in.close();
+    std::ofstream(dir / "shard1" / "checkpoint.jsonl") << header << "\n" << first << "\n" << second.substr(0, 40);
+    fs::remove(dir / "shard1" / "results.json");
+  }
+  const CliRun resumed = Twinpick(base + " --shard 1/2 --out " + (dir / "shard1").string());
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_NE(resumed.output.find("resuming, 1 trial(s)"), std::string::npos) << resumed.output;
+  EXPECT_EQ(Outcomes(ReadJson(dir / "shard1" / "results.json")), Outcomes(shard1));
+
+  // The shards, merged, give the unsplit table.
+  const CliRun merged = Twinpick("eval --merge " + (dir / "shard0").string() + " " + (dir / "shard1").string() +
+                                 " --out " + (dir / "merged").string());
+  ASSERT_EQ(merged.exit_code, 0) << merged.output;
+  const nlohmann::json m = ReadJson(dir / "merged" / "results.json");
+  ASSERT_EQ(m["groups"].size(), 1u);
+  EXPECT_TRUE(m["groups"][0]["complete"].get<bool>());
+  EXPECT_EQ(Outcomes(m["groups"][0]), Outcomes(results));
+  EXPECT_TRUE(fs::exists(dir / "merged" / "time_histogram.png"));
+  // One shard alone is reported incomplete; the same shard twice is refused.
+  const CliRun half = Twinpick("eval --merge " + (dir / "shard0").string() + " --out " + (dir / "half").string());
+  EXPECT_EQ(half.exit_code, 0) << half.output;
+  EXPECT_NE(half.output.find("INCOMPLETE"), std::string::npos) << half.output;
+  const CliRun twice = Twinpick("eval --merge " + (dir / "shard0").string() + " " + (dir / "shard0").string() +
+                                " --out " + (dir / "twice").string());
+  EXPECT_EQ(twice.exit_code, 2) << twice.output;
+
+  // Another configuration in the same folder is refused, naming the field.
+  const CliRun other = Twinpick("eval --planner oracle --scenario 2 --scenes 2 --seed 3 --min-objects 2 --max-objects 2 --out " +
+                                (dir / "whole").string());
   EXPECT_EQ(other.exit_code, 2) << other.output;
+  EXPECT_NE(other.output.find("'scenario'"), std::string::npos) << other.output;
+  fs::remove_all(dir);
+}
+
+TEST(EvalCommand, BadFlagsExitTwoNamingTheFlag) {
+  const fs::path dir = TempDir("eval_bad");
+  const std::string out = " --out " + (dir / "e").string();
+  // (Every flag's range is checked in-process by EvaluationConfig's tests; these are the CLI's exit codes.)
+  const std::pair<std::string, std::string> cases[] = {
+      {"--scenario 4", "--scenario"}, {"--shard 2/2", "--shard"}, {"--no-grs-sort", "--no-grs-sort"}};
+  for (const auto& [flags, named] : cases) {
+    const CliRun r = Twinpick("eval --planner oracle " + flags + out);
+    EXPECT_EQ(r.exit_code, 2) << flags << "\n" << r.output;
+    EXPECT_NE(r.output.find(named), std::string::npos) << flags << "\n" << r.output;
+  }
+  EXPECT_FALSE(fs::exists(dir / "e" / "checkpoint.jsonl"));
   fs::remove_all(dir);
 }
 

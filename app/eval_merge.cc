@@ -1,0 +1,114 @@
+#include "app/eval_merge.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "app/histogram_image.h"
+#include "twin/atomic_file.h"
+#include "twin/input_error.h"
+
+namespace twinpick::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+nlohmann::json ReadResults(const std::string& dir) {
+  const std::string path = dir + "/results.json";
+  std::ifstream in(path);
+  if (!in) throw twin::InputError(path, "", "missing: run that evaluation (shard) first, or name another folder");
+  try {
+    nlohmann::json j = nlohmann::json::parse(in);
+    if (j.value("schema", "") != "twinpick.eval_results" || j.value("version", 0) != 2)
+      throw twin::InputError(path, "schema", "not a twinpick.eval_results version 2 file");
+    return j;
+  } catch (const nlohmann::json::exception& e) {
+    throw twin::InputError(path, "", std::string("malformed results: ") + e.what());
+  }
+}
+
+}  // namespace
+
+std::vector<MergedEvaluation> MergeEvaluations(const std::vector<std::string>& dirs) {
+  if (dirs.empty()) throw twin::InputError("--merge", "merge", "needs at least one results folder");
+  std::vector<MergedEvaluation> groups;
+  std::vector<nlohmann::json> group_ids;
+  for (const std::string& dir : dirs) {
+    const nlohmann::json results = ReadResults(dir);
+    const std::string source = dir + "/results.json";
+    const EvaluationConfig config = ConfigFromJson(results.at("config"), source);
+    const nlohmann::json id = config.GroupIdentity();
+    auto it = std::find(group_ids.begin(), group_ids.end(), id);
+    if (it == group_ids.end()) {
+      group_ids.push_back(id);
+      MergedEvaluation g;
+      g.config = config;
+      g.config.shard_index = 0;
+      g.config.shard_count = 1;
+      g.shard_count = config.shard_count;
+      groups.push_back(g);
+      it = group_ids.end() - 1;
+    }
+    MergedEvaluation& g = groups[static_cast<size_t>(it - group_ids.begin())];
+    if (config.shard_count != g.shard_count)
+      throw twin::InputError(source, "shard",
+                             "shard count " + std::to_string(config.shard_count) + " differs from " +
+                                 std::to_string(g.shard_count) + " of another shard of this evaluation");
+    if (std::find(g.shards.begin(), g.shards.end(), config.shard_index) != g.shards.end())
+      throw twin::InputError(source, "shard", "shard " + std::to_string(config.shard_index) + "/" +
+                                                  std::to_string(config.shard_count) + " is given twice");
+    g.shards.push_back(config.shard_index);
+    g.dirs.push_back(dir);
+    try {
+      for (const auto& t : results.at("trials")) g.trials.push_back(TrialFromJson(t));
+    } catch (const nlohmann::json::exception& e) {
+      throw twin::InputError(source, "trials", std::string("malformed trial: ") + e.what());
+    }
+  }
+  for (auto& g : groups) {
+    std::sort(g.shards.begin(), g.shards.end());
+    std::stable_sort(g.trials.begin(), g.trials.end(), [](const TrialRecord& a, const TrialRecord& b) {
+      return a.scene_index != b.scene_index ? a.scene_index < b.scene_index : a.trial < b.trial;
+    });
+    g.complete = static_cast<int>(g.shards.size()) == g.shard_count;
+  }
+  return groups;
+}
+
+void WriteMergedResults(const std::string& out_dir, const std::vector<MergedEvaluation>& groups) {
+  fs::create_directories(out_dir);
+  std::ostringstream md;
+  md << "# Evaluations merged\n\n" << SummaryTableHeader();
+  for (const auto& g : groups) {
+    std::string label = g.config.Label();
+    if (!g.complete)
+      label += " (INCOMPLETE: " + std::to_string(g.shards.size()) + " of " + std::to_string(g.shard_count) + " shards)";
+    md << SummaryTableRow(label, Summarise(g.trials));
+  }
+  md << "\n";
+  nlohmann::json merged = {{"schema", "twinpick.eval_merged"}, {"version", 1}, {"groups", nlohmann::json::array()}};
+  std::vector<HistogramSeries> series;
+  for (const auto& g : groups) {
+    md << "Merged from " << g.shards.size() << " of " << g.shard_count << " shard(s):";
+    for (const auto& d : g.dirs) md << " `" << d << "`";
+    md << "\n\n" << SummaryMarkdown(g.config, g.trials) << "\n";
+    nlohmann::json r = ResultsJson(g.config, g.trials);
+    r["shards"] = g.shards;
+    r["shard_count"] = g.shard_count;
+    r["complete"] = g.complete;
+    r["dirs"] = g.dirs;
+    merged["groups"].push_back(r);
+    HistogramSeries s;
+    s.label = g.config.Label();
+    for (const auto& t : g.trials) s.values_s.push_back(t.plan_s);
+    series.push_back(s);
+  }
+  twin::WriteFileAtomic(out_dir + "/results.json", merged.dump(2));
+  twin::WriteFileAtomic(out_dir + "/results.md", md.str());
+  HistogramOptions options;
+  options.title = "Planning time per trial";
+  WriteHistogramPng(out_dir + "/time_histogram.png", series, options);
+}
+
+}  // namespace twinpick::app

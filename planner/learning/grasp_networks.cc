@@ -1,0 +1,177 @@
+// GraspNetworks on LibTorch: Detect (encoder + heads + embedding), the Eigen diffusion MLP, the
+// reverse process, untrained creation and the test hooks.
+#include "planner/learning/grasp_networks.h"
+
+#include <cmath>
+
+#include "planner/learning/diffusion_process.h"
+#include "planner/learning/grasp_networks_impl.h"
+#include "planner/learning/network_checks.h"
+#include "twin/data_paths.h"
+#include "twin/input_error.h"
+
+namespace twinpick::planner::learning {
+
+namespace internal {
+
+namespace {
+
+void CheckGrid(const perception::TsdfGrid& grid, const char* field) {
+  const int s = perception::kTsdfSide;
+  if (grid.side != s || static_cast<int>(grid.values.size()) != s * s * s)
+    throw twin::InputError("Detect", field, "grid must be " + std::to_string(s) + "^3 (side " +
+                                                std::to_string(grid.side) + ", " + std::to_string(grid.values.size()) +
+                                                " values)");
+  if (std::abs(grid.voxel_m - perception::kTsdfVoxel_m) > 1e-9)
+    throw twin::InputError("Detect", std::string(field) + ".voxel_m", "must be " + std::to_string(perception::kTsdfVoxel_m));
+}
+}  // namespace
+
+TorchGraspNetworks::TorchGraspNetworks(GraspModel model, ModelInfo info) : model_(std::move(model)), info_(std::move(info)) {
+  model_->eval();
+  RefreshEigenMlp();
+}
+
+void TorchGraspNetworks::RefreshEigenMlp() { mlp_ = ExportMlp(model_->diffusion); }
+
+void DecodeHeads(const torch::Tensor& logits40, const torch::Tensor& embedding, DetectorVolumes* out) {
+  // logits40: [7, n] contiguous float; per voxel: sigmoid, scaled GRS, normalised quaternion, width.
+  const torch::Tensor l = logits40.contiguous();
+  const int64_t n = l.size(1);
+  const float* v = l.data_ptr<float>();
+  out->validness.resize(n);
+  out->grs_N.resize(n);
+  out->quat_wxyz.resize(4 * n);
+  out->width_m.resize(n);
+  for (int64_t i = 0; i < n; ++i) {
+    out->validness[i] = 1.0f / (1.0f + std::exp(-v[kHeadValidness * n + i]));
+    out->grs_N[i] = std::max(0.0f, static_cast<float>(kGrsScale_N) * v[kHeadGrs * n + i]);
+    float q[4], norm2 = 0.0f;
+    for (int c = 0; c < 4; ++c) { q[c] = v[(kHeadQuat + c) * n + i]; norm2 += q[c] * q[c]; }
+    const float inv = norm2 > 1e-20f ? 1.0f / std::sqrt(norm2) : 0.0f;
+    for (int c = 0; c < 4; ++c) out->quat_wxyz[4 * i + c] = norm2 > 1e-20f ? q[c] * inv : (c == 0 ? 1.0f : 0.0f);
+    out->width_m[i] = std::clamp(static_cast<float>(kWidthScale_m) * v[kHeadWidth * n + i], 0.0f,
+                                 static_cast<float>(kWidthScale_m));
+  }
+  const torch::Tensor e = embedding.contiguous();
+  out->scene_embedding.assign(e.data_ptr<float>(), e.data_ptr<float>() + e.numel());
+}
+
+DetectorVolumes TorchGraspNetworks::Detect(const perception::TsdfGrid& scene, const perception::TsdfGrid& target) const {
+  CheckGrid(scene, "scene");
+  CheckGrid(target, "target");
+  if ((scene.origin_W_m - target.origin_W_m).norm() > 1e-9)
+    throw twin::InputError("Detect", "target.origin_W_m", "must equal the scene grid's origin (same cube)");
+  torch::NoGradGuard no_grad;
+  const DetectorOutput raw = model_->detector->forward(VolumesTensor(scene.values, target.values));
+  const torch::Tensor logits40 = UpsampleHeads(raw.logits20);
+  DetectorVolumes out;
+  out.side = scene.side;
+  out.origin_W_m = scene.origin_W_m;
+  out.voxel_m = scene.voxel_m;
+  DecodeHeads(logits40[0].reshape({kHeadChannels, -1}), raw.embedding[0], &out);
+  return out;
+}
+
+Eigen::VectorXf ConditionVector(const DetectorVolumes& volumes, int grs_bin, bool bin_conditioning) {
+  if (static_cast<int>(volumes.scene_embedding.size()) != kSceneEmbeddingSize)
+    throw twin::InputError("DenoisingTwists", "volumes.scene_embedding",
+                           "must hold " + std::to_string(kSceneEmbeddingSize) + " values (from Detect)");
+  if (grs_bin < -1 || grs_bin >= kGrsBinInputs)
+    throw twin::InputError("DenoisingTwists", "grs_bin", "must be in [-1, 2], got " + std::to_string(grs_bin));
+  Eigen::VectorXf c = Eigen::VectorXf::Zero(kGrsBinInputs + kSceneEmbeddingSize);
+  if (bin_conditioning && grs_bin >= 0) c[grs_bin] = 1.0f;
+  for (int i = 0; i < kSceneEmbeddingSize; ++i) c[kGrsBinInputs + i] = volumes.scene_embedding[i];
+  return c;
+}
+
+std::vector<Vector6d> TorchGraspNetworks::PredictDisplacements(const DetectorVolumes& volumes,
+                                                               const std::vector<Eigen::Isometry3d>& X_WH, int k,
+                                                               int grs_bin, bool use_torch) const {
+  if (k < 1 || k > kDiffusionSteps)
+    throw twin::InputError("DenoisingTwists", "k", "must be in [1, " + std::to_string(kDiffusionSteps) + "], got " +
+                                                       std::to_string(k));
+  const Eigen::VectorXf condition = ConditionVector(volumes, grs_bin, info_.bin_conditioning);
+  const int n = static_cast<int>(X_WH.size());
+  Eigen::MatrixXf poses(kPoseEncodingSize, n);
+  const Eigen::Vector3d centre = volumes.Centre_W();
+  for (int i = 0; i < n; ++i) EncodePose(X_WH[i], centre, poses.col(i).data());
+  Eigen::MatrixXf out(kDiffusionOutputSize, n);
+  if (n == 0) return {};
+  if (use_torch) {
+    // The LibTorch module on the same inputs (rows = poses).
+    torch::NoGradGuard no_grad;
+    const torch::Tensor p = torch::from_blob(poses.data(), {n, kPoseEncodingSize}, torch::kFloat).clone();
+    const torch::Tensor c = torch::from_blob(const_cast<float*>(condition.data()), {1, condition.size()}, torch::kFloat)
+                                .expand({n, condition.size()});
+    const torch::Tensor input = DiffusionInput(p, std::vector<int>(n, k), model_->diffusion->fourier_w, c);
+    const torch::Tensor y = model_->diffusion->forward(input).contiguous();
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < kDiffusionOutputSize; ++j) out(j, i) = y[i][j].item<float>();
+  } else {
+    out = mlp_.Forward(poses, k, condition);
+  }
+  std::vector<Vector6d> D(n);
+  for (int i = 0; i < n; ++i) D[i] = OutputToDisplacement(out.col(i).data());
+  return D;
+}
+
+std::vector<Vector6d> TorchGraspNetworks::DenoisingTwists(const DetectorVolumes& volumes,
+                                                          const std::vector<Eigen::Isometry3d>& X_WH, int k,
+                                                          int grs_bin, std::mt19937_64* noise) const {
+  std::vector<Vector6d> V = PredictDisplacements(volumes, X_WH, k, grs_bin, /*use_torch=*/false);
+  for (Vector6d& v : V) v = ReverseTwist(v, k, noise);
+  return V;
+}
+
+std::vector<Eigen::Isometry3d> TorchGraspNetworks::SampleInitialPoses(const DetectorVolumes& volumes, int count,
+                                                                      std::mt19937_64& rng) const {
+  std::vector<Eigen::Isometry3d> X(std::max(0, count));
+  for (auto& x : X) x = SampleNoisePose(volumes.Centre_W(), rng);
+  return X;
+}
+
+}  // namespace internal
+
+std::unique_ptr<GraspNetworks> GraspNetworks::CreateUntrained(std::uint64_t seed) {
+  internal::SetDefaultTorchThreadsOnce();
+  return std::make_unique<internal::TorchGraspNetworks>(internal::MakeModel(seed), ModelInfo{});
+}
+
+std::vector<Eigen::Isometry3d> SampleGraspPoses(const GraspNetworks& nets, const DetectorVolumes& volumes, int count,
+                                                int grs_bin, std::mt19937_64& rng) {
+  // K reverse steps from the step-K distribution, each applied for dt = 1.
+  std::vector<Eigen::Isometry3d> X = nets.SampleInitialPoses(volumes, count, rng);
+  for (int k = kDiffusionSteps; k >= 1; --k) {
+    const std::vector<Vector6d> V = nets.DenoisingTwists(volumes, X, k, grs_bin, &rng);
+    for (size_t i = 0; i < X.size(); ++i) X[i] = ApplyTwist(X[i], V[i], 1.0);
+  }
+  return X;
+}
+
+std::string DefaultWeightsPath() { return twin::AssetsDir() + "/models/grasp_networks.pt"; }
+
+std::vector<Vector6d> PredictDisplacements(const GraspNetworks& nets, const DetectorVolumes& volumes,
+                                           const std::vector<Eigen::Isometry3d>& X_WH, int k, int grs_bin,
+                                           MlpBackend backend) {
+  const auto* impl = dynamic_cast<const internal::TorchGraspNetworks*>(&nets);
+  if (impl == nullptr) throw std::logic_error("PredictDisplacements: networks not created by twinpick_learning");
+  return impl->PredictDisplacements(volumes, X_WH, k, grs_bin, backend == MlpBackend::kLibTorch);
+}
+
+double UpsampleConvParityMaxError(std::uint64_t seed, int kernel, int channels_in, int channels_out, int side) {
+  torch::manual_seed(seed);
+  torch::NoGradGuard no_grad;
+  const torch::Tensor x = torch::randn({2, channels_in, side, side, side});
+  const torch::Tensor w = torch::randn({channels_out, channels_in, kernel, kernel, kernel});
+  const torch::Tensor b = torch::randn({channels_out});
+  const torch::Tensor a = internal::UpsampleConvParity(x, w, b);
+  const torch::Tensor r = internal::UpsampleConvReference(x, w, b);
+  if (a.sizes() != r.sizes()) return INFINITY;
+  return (a - r).abs().max().item<double>();
+}
+
+void SetOneDnnConvolution(bool on) { internal::SetConvPath(on ? internal::ConvPath::kOneDnn : internal::ConvPath::kDefault); }
+void SetNetworkThreads(int threads) { internal::SetTorchThreads(threads); }
+
+}  // namespace twinpick::planner::learning

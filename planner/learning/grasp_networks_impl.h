@@ -1,0 +1,42 @@
+#pragma once
+// INTERNAL to planner/learning (includes LibTorch): the GraspNetworks implementation, so that the
+// trainer and the weights file can reach the modules. Include only from planner/learning/*.cc.
+#include <memory>
+#include <mutex>
+
+#include "planner/learning/grasp_networks.h"
+#include "planner/learning/torch_nets.h"
+
+namespace twinpick::planner::learning::internal {
+
+class TorchGraspNetworks final : public GraspNetworks {
+ public:
+  TorchGraspNetworks(GraspModel model, ModelInfo info);
+
+  DetectorVolumes Detect(const perception::TsdfGrid& scene, const perception::TsdfGrid& target) const override;
+  std::vector<Vector6d> DenoisingTwists(const DetectorVolumes& volumes, const std::vector<Eigen::Isometry3d>& X_WH,
+                                        int k, int grs_bin, std::mt19937_64* noise) const override;
+  std::vector<Eigen::Isometry3d> SampleInitialPoses(const DetectorVolumes& volumes, int count,
+                                                    std::mt19937_64& rng) const override;
+  const ModelInfo& info() const override { return info_; }
+
+  // Network-unit displacement predictions (6 per pose) by the Eigen MLP or the LibTorch module.
+  std::vector<Vector6d> PredictDisplacements(const DetectorVolumes& volumes, const std::vector<Eigen::Isometry3d>& X_WH,
+                                             int k, int grs_bin, bool use_torch) const;
+  GraspModel& model() const { return model_; }
+  void set_info(const ModelInfo& info) { info_ = info; }
+  // Re-export the MLP weights after the module changed (training).
+  void RefreshEigenMlp();
+
+ private:
+  mutable GraspModel model_;
+  EigenDiffusionMlp mlp_;
+  ModelInfo info_;
+};
+
+// Decodes the 40^3 head logits [7, 40^3] (batch element taken) into DetectorVolumes fields.
+void DecodeHeads(const torch::Tensor& logits40, const torch::Tensor& embedding, DetectorVolumes* out);
+// The conditioning vector [bin one-hot 3 | scene 128]; bin < 0 or conditioning off: zeros.
+Eigen::VectorXf ConditionVector(const DetectorVolumes& volumes, int grs_bin, bool bin_conditioning);
+
+}  // namespace twinpick::planner::learning::internal

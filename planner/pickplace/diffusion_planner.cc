@@ -1,0 +1,211 @@
+// The constrained-denoising pick-and-place planner (see diffusion_planner.h).
+#include "planner/pickplace/diffusion_planner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+
+#include "planner/grasp/grasp_dataset.h"
+#include "planner/pickplace/denoising_step.h"
+#include "planner/pickplace/initial_configurations.h"
+#include "planner/pickplace/place_targets.h"
+#include "planner/pickplace/planning_world.h"
+
+namespace twinpick::planner::pickplace {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Why the candidates of one bin did not yield a plan (the most advanced stage reached wins).
+struct BinOutcome {
+  int converged = 0;        // couplings and place converged
+  int survivors = 0;        // and passed the validness mask
+  int motion_attempts = 0;
+  FailureClass motion_failure = FailureClass::kTrajectory;
+  std::string message;
+};
+
+}  // namespace
+
+VoxelScores ScoresAt(const learning::DetectorVolumes& v, const Eigen::Vector3d& p_W_m) {
+  VoxelScores s;
+  const Eigen::Vector3d u = (p_W_m - v.origin_W_m) / v.voxel_m;
+  const int i = static_cast<int>(std::floor(u.x())), j = static_cast<int>(std::floor(u.y())),
+            k = static_cast<int>(std::floor(u.z()));
+  if (i < 0 || j < 0 || k < 0 || i >= v.side || j >= v.side || k >= v.side) return s;
+  const size_t index = (static_cast<size_t>(i) * v.side + j) * v.side + k;
+  s.inside = true;
+  if (index < v.validness.size()) s.validness = v.validness[index];
+  if (index < v.grs_N.size()) s.grs_N = v.grs_N[index];
+  return s;
+}
+
+PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
+  ValidateRequest(request, true);
+  const PlannerOptions& o = request.options;
+  const auto t_start = Clock::now();
+  PickPlaceResult result;
+
+  // World model and place specs.
+  auto t0 = Clock::now();
+  PlanningWorld world = BuildPlanningWorld(*request.model, *request.data, *request.idx, *request.scene);
+  const std::vector<ResolvedPlace> places =
+      ResolvePlaceTargets(o.place, world.X_WO_pick, world.upright_axis_O, request.scene->place_target_W_m);
+  result.timings_s["world_model"] = Since(t0);
+
+  // Detector volumes (validness, GRS, scene embedding) from the two TSDF volumes.
+  t0 = Clock::now();
+  learning::DetectorVolumes detected;
+  const learning::DetectorVolumes* volumes = request.volumes;
+  if (!volumes) {
+    detected = request.networks->Detect(request.perception->scene, request.perception->target);
+    volumes = &detected;
+  }
+  result.timings_s["detect"] = Since(t0);
+
+  std::mt19937_64 rng(o.seed);
+  std::vector<int> bins;
+  if (o.ablations.bin_conditioning)
+    for (int b = grasp::kNumGrsBins - 1; b >= 0; --b) bins.push_back(b);
+  else
+    bins.push_back(-1);
+  InitialConfigurationOptions init_options;
+  init_options.diffik = o.diffik;
+  motion::PickPlaceMotionOptions motion_options = o.motion;
+  motion_options.target_shape = world.target_shape;
+  const int K = o.denoising_steps;
+  // Seeds once per plan: above the target's top (the highest cloud point) and above the place.
+  t0 = Clock::now();
+  Eigen::Vector3d p_top = request.perception->p_target_W_m;
+  for (const Eigen::Vector3d& p : request.perception->target_cloud_W_m) p_top.z() = std::max(p_top.z(), p.z());
+  const InitialSeeds seeds = MakeInitialSeeds(*world.kin, *world.collision, p_top, request.scene->place_target_W_m,
+                                              world.q_ready_rad, init_options);
+  result.timings_s["initial_configurations"] = Since(t0);
+  BinOutcome last;
+  int total_converged = 0;
+
+  for (const int bin : bins) {
+    BinOutcome outcome;
+    // Initial configurations from the step-K poses.
+    t0 = Clock::now();
+    const std::vector<Eigen::Isometry3d> X_init =
+        request.networks ? request.networks->SampleInitialPoses(*volumes, o.batch, rng)
+                         : HeuristicInitialPoses(volumes->Centre_W(), 0.08, o.batch, 0.5, rng);
+    const InitialConfigurations init =
+        MakeInitialConfigurations(*world.kin, *world.collision, seeds, X_init, p_top, init_options, rng);
+    std::vector<DenoisingProblem> problems;
+    problems.reserve(init.q_pick_rad.size());
+    for (size_t i = 0; i < init.q_pick_rad.size(); ++i) {
+      const ResolvedPlace& place = places[i % places.size()];
+      diffik::PickPlaceSpec spec;
+      spec.X_WO_pick = world.X_WO_pick;
+      spec.X_WO_place = place.X_WO_place;
+      spec.place_mode = place.mode;
+      spec.region_half_extent_m = place.region_half_extent_m;
+      problems.emplace_back(*world.kin, world.collision.get(), spec, init.q_pick_rad[i], init.q_place_rad, o.diffik);
+    }
+    result.timings_s["initial_configurations"] += Since(t0);
+    result.candidates += static_cast<int>(problems.size());
+
+    // Reverse process: FK -> twists (batched) -> one coupled QP per candidate.
+    t0 = Clock::now();
+    world.collision->SetIgnored(world.target_shape, GraspIgnoredLinks(), true);
+    std::vector<Eigen::Isometry3d> X_WH(problems.size());
+    for (int k = K; k >= 1; --k) {
+      for (size_t i = 0; i < problems.size(); ++i) X_WH[i] = problems[i].HandPose(0);
+      const auto t_net = Clock::now();
+      const std::vector<learning::Vector6d> V =
+          request.twist_field ? request.twist_field(X_WH, k)
+                              : request.networks->DenoisingTwists(*volumes, X_WH, k, bin, o.stochastic ? &rng : nullptr);
+      result.timings_s["denoising_network"] += Since(t_net);
+      for (size_t i = 0; i < problems.size() && i < V.size(); ++i) problems[i].StepTwist(V[i]);
+    }
+    result.timings_s["denoising"] += Since(t0);
+    t0 = Clock::now();
+    for (auto& p : problems) p.Polish(o.polish_iterations);
+    world.collision->SetIgnored(world.target_shape, GraspIgnoredLinks(), false);
+    result.timings_s["polish"] += Since(t0);
+
+    // Selection: converged, validness mask at the pick TCP voxel, GRS sort.
+    t0 = Clock::now();
+    std::vector<PlanCandidate> survivors;
+    for (size_t i = 0; i < problems.size(); ++i) {
+      PlanCandidate c;
+      c.configs = problems[i].Configurations();
+      const ResolvedPlace& place = places[i % places.size()];
+      if (!c.configs.ok || !PlaceMeetsSpec(place, c.configs.X_WO_place, world.upright_axis_O)) continue;
+      ++outcome.converged;
+      c.X_WH_pick = problems[i].HandPose(0);
+      const VoxelScores s = ScoresAt(*volumes, c.X_WH_pick.translation());
+      c.validness = s.validness;
+      c.grs_N = s.grs_N;
+      c.grs_bin = bin;
+      c.place_index = place.index;
+      if (o.ablations.validness_mask && (!s.inside || s.validness < o.validness_threshold)) continue;
+      survivors.push_back(c);
+    }
+    if (o.ablations.grs_sorting)
+      std::stable_sort(survivors.begin(), survivors.end(),
+                       [](const PlanCandidate& a, const PlanCandidate& b) { return a.grs_N > b.grs_N; });
+    outcome.survivors = static_cast<int>(survivors.size());
+    result.survivors += outcome.survivors;
+    total_converged += outcome.converged;
+    result.timings_s["selection"] += Since(t0);
+
+    // Dense motion for the survivors in order; the first that passes wins.
+    t0 = Clock::now();
+    for (size_t i = 0; i < survivors.size(); ++i) {
+      if (outcome.motion_attempts >= o.max_motion_attempts) break;
+      ++outcome.motion_attempts;
+      ++result.pick_trajectory_solves;
+      ++result.place_trajectory_solves;
+      const motion::PickPlaceMotion motion = motion::BuildPickPlaceMotion(
+          *world.kin, *world.collision, survivors[i].configs, world.q_ready_rad, world.q_ready_rad, motion_options);
+      for (const auto& [stage, s] : motion.timings_s) result.timings_s["motion_" + stage] += s;
+      if (!motion.ok) {
+        outcome.motion_failure = IsPrmStage(motion.failed_stage) ? FailureClass::kPrm : FailureClass::kTrajectory;
+        outcome.message = "motion (" + motion.failed_stage + "): " + motion.message;
+        continue;
+      }
+      result.ok = true;
+      result.plan = motion.trajectory;
+      result.chosen = survivors[i];
+      for (size_t j = 0; j < survivors.size(); ++j)
+        if (j != i) result.alternatives.push_back(survivors[j]);
+      result.grs_bin_used = bin;
+      result.message = "candidate " + std::to_string(i + 1) + " of " + std::to_string(survivors.size()) +
+                       " survivors (bin " + std::to_string(bin) + "), GRS " + std::to_string(survivors[i].grs_N) +
+                       " N, validness " + std::to_string(survivors[i].validness);
+      break;
+    }
+    const double motion_s = Since(t0);
+    result.timings_s["motion"] += motion_s;
+    result.trajectory_ik_s += motion_s;
+    if (result.ok) break;
+    // Keep the most advanced failure across bins.
+    if (outcome.motion_attempts > 0 || last.motion_attempts == 0) last = outcome;
+  }
+
+  if (!result.ok) {
+    if (result.candidates == 0) {
+      result.failure = FailureClass::kNoCandidate;
+      result.message = "no initial configuration";
+    } else if (last.motion_attempts > 0) {
+      result.failure = last.motion_failure;
+      result.message = last.message;
+    } else if (total_converged > 0) {
+      result.failure = FailureClass::kInvalidGrasp;
+      result.message = std::to_string(total_converged) + " converged candidate(s), none valid at its pick TCP voxel";
+    } else {
+      result.failure = FailureClass::kIk;
+      result.message = "no candidate's couplings and place converged";
+    }
+    result.message += " (" + std::to_string(result.candidates) + " candidates)";
+  }
+  result.timings_s["total"] = Since(t_start);
+  return result;
+}
+
+}  // namespace twinpick::planner::pickplace

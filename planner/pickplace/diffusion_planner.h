@@ -1,0 +1,32 @@
+#pragma once
+// The paper's planner (FACTS §1): constrained denoising of a batch of candidates, each a coupled
+// six-configuration QP stepped once per denoising step with the network's twist driving the pick
+// (denoising_step.h); then the validness mask at the pick TCP voxel, GRS sorting, the dense
+// motion (motion::BuildPickPlaceMotion) and the first candidate that passes wins. GRS bins: the
+// highest first, the lower ones only when no candidate of the higher bin yields a plan.
+#include <string>
+
+#include "planner/learning/grasp_networks.h"
+#include "planner/pickplace/pick_place_planner.h"
+
+namespace twinpick::planner::pickplace {
+
+// The detector's validness and GRS at the voxel holding p_W (0, 0 outside the cube).
+struct VoxelScores {
+  bool inside = false;
+  double validness = 0.0;
+  double grs_N = 0.0;
+};
+VoxelScores ScoresAt(const learning::DetectorVolumes& volumes, const Eigen::Vector3d& p_W_m);
+
+class DiffusionPlanner : public PickPlacePlanner {
+ public:
+  std::string name() const override { return "diffusion"; }
+  // Timings (s): world_model, detect, initial_configurations, denoising (of which
+  // denoising_network: the twists), polish, selection,
+  // motion, total. Counts: candidates (all bins), survivors, pick/place trajectory solves (one
+  // each per motion attempt), trajectory_ik_s (motion time).
+  PickPlaceResult Plan(const PickPlaceRequest& request) const override;
+};
+
+}  // namespace twinpick::planner::pickplace

@@ -1,0 +1,141 @@
+#pragma once
+// The interface every perception-driven pick-and-place planner shares (issue 5): the paper's
+// constrained-denoising planner `diffusion` (diffusion_planner.h) and the DFS baseline
+// `baseline` (baseline_planner.h). A request carries the twin's model/state (for the known
+// static cell and the obstacles' collision hulls), the perception input of the target, the
+// networks and the options; a result carries the plan, its alternatives, the failure class,
+// per-stage timings and the counts the evaluation reports. Expected failures are statuses;
+// bad options throw twin::InputError("pick-place planner options", field, ...).
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <mujoco/mujoco.h>
+
+#include "planner/diffik/diffik.h"
+#include "planner/grasp/antipodal_sampler.h"
+#include "planner/learning/grasp_networks.h"
+#include "planner/motion/pick_place_motion.h"
+#include "planner/perception/tsdf.h"
+#include "twin/cell_model.h"
+#include "twin/scene.h"
+#include "twin/trajectory.h"
+
+namespace twinpick::planner::pickplace {
+
+// Where the object may go (place_targets.h turns it into per-candidate QP place specs):
+// kSinglePose: exactly X_WO_place; kDiscretePoses: one of discrete_X_WO (the planner picks one);
+// kUprightAnyYaw: upright at the scene's place target, the QP chooses the yaw;
+// kRegion: upright, the object's x, y anywhere within +-region_half_extent_m of the target.
+enum class PlaceTargetKind { kSinglePose, kDiscretePoses, kUprightAnyYaw, kRegion };
+const char* ToString(PlaceTargetKind kind);
+// Parses "single", "discrete", "any-yaw", "region"; InputError("--place-target", ...) otherwise.
+PlaceTargetKind ParsePlaceTargetKind(const std::string& name);
+
+struct PlaceTarget {
+  PlaceTargetKind kind = PlaceTargetKind::kUprightAnyYaw;
+  // kSinglePose: the object pose. When left at identity the upright pose at the scene's place
+  // target with the object's current yaw is used.
+  Eigen::Isometry3d X_WO_place = Eigen::Isometry3d::Identity();
+  bool use_X_WO_place = false;                      // true: X_WO_place above is given
+  std::vector<Eigen::Isometry3d> discrete_X_WO;     // kDiscretePoses
+  Eigen::Vector2d region_half_extent_m = Eigen::Vector2d(0.02, 0.02);  // kRegion
+  double clearance_m = 0.005;                       // object base above the place target at release
+};
+
+// The paper's ablations (FACTS §1) as switches; all true = the full method.
+struct PlannerAblations {
+  bool grs_sorting = true;       // false: survivors in the batch's order
+  bool validness_mask = true;    // false: no candidate is dropped by the validness volume
+  bool bin_conditioning = true;  // false: one pass with grs_bin = -1 (no bin)
+};
+
+struct PlannerOptions {
+  PlaceTarget place;
+  PlannerAblations ablations;
+  grasp::GripperGeometry gripper;
+  diffik::DiffIkOptions diffik;
+  motion::PickPlaceMotionOptions motion;
+  std::uint64_t seed = 1;
+  // diffusion
+  int batch = 8;                     // candidates denoised together
+  int denoising_steps = learning::kDiffusionSteps;  // K (the network's schedule: <= kDiffusionSteps)
+  int polish_iterations = 60;        // coupled QP steps after denoising, pick held, to converge the couplings
+  double validness_threshold = 0.5;  // validness at the pick TCP voxel needed to survive
+  bool stochastic = true;            // add the process noise (DenoisingTwists with a generator)
+  int max_motion_attempts = 8;       // survivors tried with the dense motion per bin
+  // baseline
+  double ff_quality_threshold = 0.9; // DetectFfGrasps threshold
+  int baseline_max_grasps = 64;
+  int hand_region_min_points = 3;    // target cloud points in the closing region needed ("intersects")
+  int place_yaws = 12;
+  void Validate() const;             // throws twin::InputError("pick-place planner options", field, ...)
+};
+
+struct PickPlaceRequest {
+  const mjModel* model = nullptr;      // the scene model (cell + objects + obstacles)
+  const mjData* data = nullptr;        // its state: objects at rest, kinematics current
+  const twin::CellIndex* idx = nullptr;
+  const twin::Scene* scene = nullptr;  // target index, place target, descriptors (upright axis)
+  const perception::PerceptionInput* perception = nullptr;
+  const learning::GraspNetworks* networks = nullptr;
+  PlannerOptions options;
+  // Test hook (and the "twist field" ablation): when set, the diffusion planner takes the pick
+  // twists from here instead of GraspNetworks::DenoisingTwists; batched over the candidates.
+  std::function<std::vector<learning::Vector6d>(const std::vector<Eigen::Isometry3d>& X_WH, int k)> twist_field;
+  // Optional precomputed detector volumes (tests with hand-made volumes; the pipeline leaves
+  // it null and the planner calls GraspNetworks::Detect).
+  const learning::DetectorVolumes* volumes = nullptr;
+};
+
+// Failure classes of the planning stage (drop, tipped, ... come from the twin's judge).
+enum class FailureClass { kNone, kNoCandidate, kInvalidGrasp, kIk, kTrajectory, kPrm };
+const char* ToString(FailureClass failure);
+
+// One candidate pick-and-place (six configurations solved together) and its scores.
+struct PlanCandidate {
+  diffik::PickPlaceConfigurations configs;
+  Eigen::Isometry3d X_WH_pick = Eigen::Isometry3d::Identity();
+  double width_m = 0.0;      // baseline: the detector's opening; diffusion: 0 (not predicted)
+  double validness = 0.0;    // at the pick TCP voxel
+  double grs_N = 0.0;        // at the pick TCP voxel
+  int grs_bin = -1;          // bin the candidate was denoised with (-1: none)
+  int place_index = 0;       // kDiscretePoses: which pose
+};
+
+struct PickPlaceResult {
+  bool ok = false;
+  FailureClass failure = FailureClass::kNone;
+  std::string message;
+  twin::JointTrajectory plan;              // the chosen plan (empty when !ok)
+  PlanCandidate chosen;
+  std::vector<PlanCandidate> alternatives; // the other survivors, best first (configs only)
+  std::map<std::string, double> timings_s; // per stage, and "total"
+  int candidates = 0;                      // diffusion: denoised candidates; baseline: detector grasps
+  int survivors = 0;                       // after the validness mask / hand-region test
+  int pick_trajectory_solves = 0;
+  int place_trajectory_solves = 0;
+  double trajectory_ik_s = 0.0;            // time in IK and dense trajectories (motion)
+  int grs_bin_used = -1;
+};
+
+// The shared interface.
+class PickPlacePlanner {
+ public:
+  virtual ~PickPlacePlanner() = default;
+  virtual std::string name() const = 0;
+  // Throws twin::InputError for a malformed request (null pointers, bad target, bad options).
+  virtual PickPlaceResult Plan(const PickPlaceRequest& request) const = 0;
+};
+
+// "diffusion" or "baseline"; InputError("--planner", ...) otherwise.
+std::unique_ptr<PickPlacePlanner> MakePickPlacePlanner(const std::string& name);
+
+// Checks the request's pointers and target; throws twin::InputError naming the field.
+void ValidateRequest(const PickPlaceRequest& request, bool needs_networks);
+
+}  // namespace twinpick::planner::pickplace

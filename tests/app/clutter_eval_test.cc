@@ -1,0 +1,242 @@
+// The clutter protocol (placed objects removed, two failures in a row end a scene, resume from a
+// trial), the SR / CR arithmetic, shard parsing and the time histogram image.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <functional>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "app/clutter_protocol.h"
+#include "app/evaluation.h"
+#include "app/histogram_image.h"
+#include "app/preplace_eval.h"
+#include "app/scene_planning.h"
+#include "twin/data_paths.h"
+#include "twin/input_error.h"
+#include "twin/object_catalog.h"
+
+namespace twinpick {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A scene of exactly two held-out objects, scenario 1.
+twin::Scene TwoObjectScene(unsigned long long seed) {
+  const auto catalog = twin::LoadObjectCatalog(twin::AssetsDir() + "/objects/catalog.json");
+  twin::SceneOptions options;
+  options.object_set = "eval";
+  options.min_objects = 2;
+  options.max_objects = 2;
+  return twin::GenerateScene(1, seed, catalog, twin::MjcfDir(), options);
+}
+
+app::TrialPlanner Oracle() {
+  return [](const twin::Scene& scene) { return app::PlanScene("oracle", scene); };
+}
+
+TEST(ClutterProtocol, RemovesThePlacedObjectAndPlansTheNext) {
+  const twin::Scene scene = TwoObjectScene(3);
+  ASSERT_EQ(scene.objects.size(), 2u);
+  const auto trials = app::RunClutterScene(scene, 0, Oracle(), app::ClutterOptions{}, {}, nullptr);
+  ASSERT_GE(trials.size(), 2u);
+  // The first target is the generated scene's (highest centroid); it is placed and removed.
+  EXPECT_EQ(trials[0].target_original_index, scene.target_object);
+  ASSERT_EQ(trials[0].outcome, "success") << trials[0].message;
+  EXPECT_EQ(trials[0].objects_left, 2);
+  ASSERT_EQ(trials[0].left_after.size(), 1u);
+  EXPECT_NE(trials[0].left_after[0].original_index, scene.target_object);
+  // The next trial plans the other object from where the first execution left it.
+  EXPECT_EQ(trials[1].objects_left, 1);
+  EXPECT_EQ(trials[1].target_original_index, trials[0].left_after[0].original_index);
+  EXPECT_TRUE(trials.back().scene_done);
+  for (const auto& t : trials) EXPECT_GT(t.plan_s, 0.0);
+}
+
+TEST(ClutterProtocol, TwoConsecutiveFailuresEndTheSceneAndItResumesFromATrial) {
+  // The rack's place target moved 1.6 m from the base: no plan can reach it.
+  twin::Scene scene = TwoObjectScene(3);
+  scene.place_target_W_m = Eigen::Vector3d(1.6, -0.4, 0.3);
+  const auto trials = app::RunClutterScene(scene, 7, Oracle(), app::ClutterOptions{}, {}, nullptr);
+  ASSERT_EQ(trials.size(), 2u);
+  for (const auto& t : trials) {
+    EXPECT_NE(t.outcome, "success");
+    EXPECT_EQ(t.scene_index, 7);
+    EXPECT_EQ(t.objects_left, 2);  // nothing was removed
+  }
+  EXPECT_EQ(trials[0].consecutive_failures, 1);
+  EXPECT_FALSE(trials[0].scene_done);
+  EXPECT_EQ(trials[1].consecutive_failures, 2);
+  EXPECT_TRUE(trials[1].scene_done);
+  EXPECT_EQ(trials[1].left_after.size(), 2u);
+
+  // Continuing from the first trial (a checkpoint) gives the same second trial.
+  int calls = 0;
+  const auto resumed = app::RunClutterScene(scene, 7, Oracle(), app::ClutterOptions{}, {trials[0]},
+                                            [&calls](const app::TrialRecord&) { ++calls; });
+  EXPECT_EQ(calls, 1);
+  ASSERT_EQ(resumed.size(), 2u);
+  EXPECT_EQ(resumed[1].outcome, trials[1].outcome);
+  EXPECT_EQ(resumed[1].target, trials[1].target);
+  EXPECT_TRUE(resumed[1].scene_done);
+  // A finished scene is not run again.
+  const auto finished = app::RunClutterScene(scene, 7, Oracle(), app::ClutterOptions{}, trials, nullptr);
+  EXPECT_EQ(finished.size(), 2u);
+}
+
+TEST(ClutterProtocol, PreplaceRefinementReEstimatesTheObjectInTheHandAndPlaces) {
+  // One object: the oracle's plan, split at the place entry, the rack camera's estimate, the
+  // place re-solved and executed.
+  const auto catalog = twin::LoadObjectCatalog(twin::AssetsDir() + "/objects/catalog.json");
+  twin::SceneOptions one;
+  one.min_objects = 1;
+  one.max_objects = 1;
+  const twin::Scene scene = twin::GenerateScene(1, 4, catalog, twin::MjcfDir(), one);
+  const app::ScenePlan plan = app::PlanScene("oracle", scene);
+  ASSERT_TRUE(plan.ok) << plan.message;
+  twin::ModelPtr model = twin::LoadSceneModel(scene, twin::MjcfDir());
+  const twin::CellIndex idx = twin::CellIndex::Resolve(*model);
+  app::PlanStructure ps;
+  ASSERT_TRUE(app::FindPlanStructure(*model, idx, plan.plan.planned, &ps));
+  EXPECT_LT(ps.close_knot, ps.place_entry_knot);
+  EXPECT_LT(ps.place_entry_knot, ps.open_knot);
+  app::ClutterOptions options;
+  options.preplace_refine = true;
+  const auto trials = app::RunClutterScene(scene, 0, [&plan](const twin::Scene&) { return plan; }, options, {}, nullptr);
+  ASSERT_EQ(trials.size(), 1u);
+  EXPECT_EQ(trials[0].outcome, "success") << trials[0].message;
+  EXPECT_NE(trials[0].message.find("place re-solved"), std::string::npos) << trials[0].message;
+  bool estimated = false;
+  for (const auto& [k, v] : trials[0].stage_s) estimated = estimated || k == "preplace_estimate";
+  EXPECT_TRUE(estimated);
+  EXPECT_TRUE(trials[0].left_after.empty());
+  EXPECT_TRUE(trials[0].scene_done);
+}
+
+TEST(ClutterProtocol, PlannerFailuresMapToTheEvaluationClasses) {
+  EXPECT_EQ(app::PlanFailureClass("no grasp"), "no candidate");
+  EXPECT_EQ(app::PlanFailureClass("IK"), "IK");
+  EXPECT_EQ(app::PlanFailureClass("invalid grasp"), "invalid grasp");
+  EXPECT_EQ(app::PlanFailureClass("PRM"), "PRM");
+  EXPECT_EQ(app::PlanFailureClass("something new"), "other");
+  twin::Verdict v;
+  v.success = true;
+  EXPECT_EQ(app::VerdictClass(v), "success");
+  v.success = false;
+  v.dropped = true;
+  EXPECT_EQ(app::VerdictClass(v), "drop");
+  v.dropped = false;
+  v.tilt_deg = 40.0;
+  EXPECT_EQ(app::VerdictClass(v), "tipped");
+}
+
+app::TrialRecord Trial(int scene, int objects, const std::string& outcome, double plan_s, int pick = 0) {
+  app::TrialRecord t;
+  t.scene_index = scene;
+  t.scene_objects = objects;
+  t.outcome = outcome;
+  t.plan_s = plan_s;
+  t.pick_trajectory_solves = pick;
+  return t;
+}
+
+TEST(EvaluationSummary, SuccessAndClearRatios) {
+  // Scene 0: 3 objects, two placed then two failures; scene 1: 2 objects, one placed, then
+  // two failures; scene 2: 1 object, two failures.
+  const std::vector<app::TrialRecord> trials = {
+      Trial(0, 3, "success", 1.0, 2), Trial(0, 3, "success", 2.0, 4), Trial(0, 3, "drop", 3.0),
+      Trial(0, 3, "drop", 4.0),       Trial(1, 2, "success", 5.0),    Trial(1, 2, "tipped", 6.0),
+      Trial(1, 2, "IK", 7.0),         Trial(2, 1, "no candidate", 8.0), Trial(2, 1, "PRM", 9.0)};
+  const app::EvaluationSummary s = app::Summarise(trials);
+  EXPECT_EQ(s.scenes, 3);
+  EXPECT_EQ(s.trials, 9);
+  EXPECT_EQ(s.objects, 6);
+  EXPECT_EQ(s.successes, 3);
+  EXPECT_DOUBLE_EQ(s.success_ratio, 3.0 / 9.0);
+  EXPECT_DOUBLE_EQ(s.clear_ratio, 3.0 / 6.0);
+  EXPECT_DOUBLE_EQ(s.time_mean_s, 5.0);
+  EXPECT_DOUBLE_EQ(s.time_median_s, 5.0);
+  EXPECT_DOUBLE_EQ(s.time_p95_s, 8.0 + 0.6);  // position 0.95 * 8 = 7.6 between 8 and 9
+  EXPECT_DOUBLE_EQ(s.pick_solves_mean, 6.0 / 9.0);
+  EXPECT_EQ(s.outcomes.at("drop"), 2);
+  EXPECT_EQ(s.outcomes.at("success"), 3);
+  const std::string row = app::SummaryTableRow("x", s);
+  EXPECT_NE(row.find("| 33.3 | 50.0 |"), std::string::npos) << row;
+  // A trial survives the JSON round trip (the checkpoint).
+  app::TrialRecord t = trials[0];
+  t.left_after.push_back({1, twin::PoseWxyz{{0.1, 0.2, 0.3}, {0.5, 0.5, 0.5, 0.5}}});
+  t.stage_s.emplace_back("plan_total", 0.25);
+  const app::TrialRecord back = app::TrialFromJson(app::ToJson(t));
+  EXPECT_EQ(app::ToJson(back), app::ToJson(t));
+}
+
+TEST(EvaluationConfig, ShardsAndFlagsAreChecked) {
+  app::EvaluationConfig c;
+  c.out_dir = "/tmp/unused";
+  app::ParseShard("2/5", &c);
+  EXPECT_EQ(c.shard_index, 2);
+  EXPECT_EQ(c.shard_count, 5);
+  EXPECT_TRUE(c.OwnsScene(7));
+  EXPECT_FALSE(c.OwnsScene(8));
+  for (const char* bad : {"5/5", "x/2", "1", "/2", "-1/2", "0/0", "1/2/3"})
+    EXPECT_THROW(app::ParseShard(bad, &c), twin::InputError) << bad;
+  c.shard_index = 0;
+  c.shard_count = 1;
+  EXPECT_NO_THROW(c.Validate());
+  // Each bad value is refused naming its flag.
+  const std::vector<std::pair<std::function<void(app::EvaluationConfig&)>, std::string>> bad = {
+      {[](app::EvaluationConfig& x) { x.scenario = 4; }, "--scenario"},
+      {[](app::EvaluationConfig& x) { x.scenes = 0; }, "--scenes"},
+      {[](app::EvaluationConfig& x) { x.min_objects = 0; }, "--min-objects"},
+      {[](app::EvaluationConfig& x) { x.max_objects = 6; }, "--max-objects"},
+      {[](app::EvaluationConfig& x) { x.shard_index = 3; }, "--shard"},
+      {[](app::EvaluationConfig& x) { x.planner = "magic"; }, "--planner"},
+      {[](app::EvaluationConfig& x) { x.no_grs_sort = true; }, "--no-grs-sort"},  // diffusion only
+      {[](app::EvaluationConfig& x) { x.no_valid_mask = true; }, "--no-valid-mask"},
+      {[](app::EvaluationConfig& x) { x.no_bin_conditioning = true; }, "--no-bin-conditioning"},
+      {[](app::EvaluationConfig& x) { x.weights = "/nonexistent.pt"; }, "--weights"},
+      {[](app::EvaluationConfig& x) { x.out_dir.clear(); }, "--out"}};
+  for (const auto& [change, flag] : bad) {
+    app::EvaluationConfig x = c;
+    change(x);
+    try {
+      x.Validate();
+      ADD_FAILURE() << flag << " accepted";
+    } catch (const twin::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(flag), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(HistogramImage, DrawsAxesBarsAndBothSeries) {
+  app::HistogramSeries a{"diffusion", {0.1, 0.2, 0.2, 0.3, 0.25, 0.22}};
+  app::HistogramSeries b{"baseline", {0.5, 0.6, 0.9, 1.2, 0.7}};
+  app::HistogramOptions options;
+  const std::vector<unsigned char> png = app::RenderHistogramPng({a, b}, options);
+  const cv::Mat img = cv::imdecode(png, cv::IMREAD_COLOR);
+  ASSERT_FALSE(img.empty());
+  EXPECT_EQ(img.cols, options.width_px);
+  EXPECT_EQ(img.rows, options.height_px);
+  // Ink everywhere it should be: not blank, and both series' colours (blue-ish, orange-ish).
+  int non_white = 0, blueish = 0, orangeish = 0;
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) {
+      const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
+      non_white += p[0] < 240 || p[1] < 240 || p[2] < 240;
+      blueish += p[0] > p[2] + 60;
+      orangeish += p[2] > p[0] + 60;
+    }
+  EXPECT_GT(non_white, img.rows * img.cols / 50);
+  EXPECT_GT(blueish, 500);
+  EXPECT_GT(orangeish, 500);
+  // Written atomically to a file.
+  const fs::path path = fs::temp_directory_path() / ("twinpick_hist_" + std::to_string(::getpid()) + ".png");
+  app::WriteHistogramPng(path.string(), {a}, options);
+  EXPECT_FALSE(cv::imread(path.string()).empty());
+  fs::remove(path);
+}
+
+}  // namespace
+}  // namespace twinpick

@@ -1,0 +1,81 @@
+// Benchmarks of the grasp networks: Detect (encoder + heads + embedding) on the oneDNN and the
+// default LibTorch convolution paths, 1 and 2 intra-op threads; 100 diffusion steps for a batch of 8
+// with the Eigen MLP (DenoisingTwists) and with the LibTorch module; one joint training step.
+// Figures: docs/networks.md.  Run: build/tests/twinpick_bench --benchmark_filter=Learning
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <random>
+
+#include "planner/learning/grasp_networks.h"
+#include "planner/learning/network_checks.h"
+#include "planner/learning/trainer.h"
+
+namespace twinpick {
+namespace {
+
+namespace learning = planner::learning;
+using planner::perception::TsdfGrid;
+
+// A 40^3 grid with a blob on the table (scene) and its half (target).
+TsdfGrid BenchGrid(bool half) {
+  TsdfGrid g;
+  g.origin_W_m = Eigen::Vector3d(0.35, -0.15, 0.0);
+  g.values.resize(40 * 40 * 40);
+  for (int i = 0; i < 40; ++i)
+    for (int j = 0; j < 40; ++j)
+      for (int k = 0; k < 40; ++k) {
+        const double r = std::sqrt((i - 20.0) * (i - 20.0) + (j - 20.0) * (j - 20.0) + (k - 8.0) * (k - 8.0));
+        double v = std::clamp((r - 6.0) / 4.0, -1.0, 1.0);
+        if (half && i < 20) v = 1.0;
+        g.values[g.Index(i, j, k)] = static_cast<float>(v);
+      }
+  return g;
+}
+
+// Args: {oneDNN on, threads}.
+void BM_LearningDetect(benchmark::State& state) {
+  learning::SetOneDnnConvolution(state.range(0) != 0);
+  const auto nets = learning::GraspNetworks::CreateUntrained(1);
+  learning::SetNetworkThreads(static_cast<int>(state.range(1)));
+  const TsdfGrid scene = BenchGrid(false), target = BenchGrid(true);
+  for (auto _ : state) benchmark::DoNotOptimize(nets->Detect(scene, target));
+  learning::SetOneDnnConvolution(true);
+  learning::SetNetworkThreads(2);
+}
+BENCHMARK(BM_LearningDetect)->Args({1, 1})->Args({1, 2})->Args({0, 1})->Args({0, 2})->Unit(benchmark::kMillisecond);
+
+// 100 reverse steps (DenoisingTwists + ApplyTwist) for 8 poses; arg 0: Eigen MLP, 1: LibTorch MLP.
+void BM_LearningDiffusion100StepsBatch8(benchmark::State& state) {
+  const auto nets = learning::GraspNetworks::CreateUntrained(1);
+  learning::SetNetworkThreads(static_cast<int>(state.range(1)));
+  const learning::DetectorVolumes v = nets->Detect(BenchGrid(false), BenchGrid(true));
+  std::mt19937_64 rng(3);
+  for (auto _ : state) {
+    std::vector<Eigen::Isometry3d> X = nets->SampleInitialPoses(v, 8, rng);
+    for (int k = learning::kDiffusionSteps; k >= 1; --k) {
+      std::vector<learning::Vector6d> V;
+      if (state.range(0) == 0) {
+        V = nets->DenoisingTwists(v, X, k, 2, &rng);
+      } else {
+        V = learning::PredictDisplacements(*nets, v, X, k, 2, learning::MlpBackend::kLibTorch);
+      }
+      for (size_t i = 0; i < X.size(); ++i) X[i] = learning::ApplyTwist(X[i], V[i]);
+    }
+    benchmark::DoNotOptimize(X);
+  }
+  learning::SetNetworkThreads(2);
+}
+BENCHMARK(BM_LearningDiffusion100StepsBatch8)->Args({0, 1})->Args({1, 1})->Args({1, 2})->Unit(benchmark::kMillisecond);
+
+// The full reverse process as the planner's floating-hand path calls it (8 poses).
+void BM_LearningSampleGraspPoses8(benchmark::State& state) {
+  const auto nets = learning::GraspNetworks::CreateUntrained(1);
+  const learning::DetectorVolumes v = nets->Detect(BenchGrid(false), BenchGrid(true));
+  std::mt19937_64 rng(4);
+  for (auto _ : state) benchmark::DoNotOptimize(learning::SampleGraspPoses(*nets, v, 8, 2, rng));
+}
+BENCHMARK(BM_LearningSampleGraspPoses8)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace twinpick

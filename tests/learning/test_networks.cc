@@ -1,0 +1,220 @@
+// The grasp networks: Detect shapes, determinism, the two MLP backends, the parity-folded
+// upsampling convolution, save/load round trip and Load's input errors.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+#include <random>
+
+#include "planner/learning/diffusion_process.h"
+#include "planner/learning/grasp_networks.h"
+#include "planner/learning/network_checks.h"
+#include "planner/learning/weights_file.h"
+#include "twin/input_error.h"
+
+namespace twinpick::planner::learning {
+namespace {
+
+namespace fs = std::filesystem;
+using perception::TsdfGrid;
+
+// A 40^3 grid with a sphere-like blob (scene) or its half (target).
+TsdfGrid BlobGrid(bool half) {
+  TsdfGrid g;
+  g.origin_W_m = Eigen::Vector3d(0.35, -0.15, 0.0);
+  g.values.resize(40 * 40 * 40);
+  for (int i = 0; i < 40; ++i)
+    for (int j = 0; j < 40; ++j)
+      for (int k = 0; k < 40; ++k) {
+        const double r = std::sqrt((i - 20.0) * (i - 20.0) + (j - 20.0) * (j - 20.0) + (k - 8.0) * (k - 8.0));
+        double v = std::clamp((r - 6.0) / 4.0, -1.0, 1.0);
+        if (half && i < 20) v = 1.0;
+        g.values[g.Index(i, j, k)] = static_cast<float>(v);
+      }
+  return g;
+}
+
+std::string TempPath(const std::string& name) {
+  return (fs::temp_directory_path() / ("twinpick_learning_" + std::to_string(::getpid()) + "_" + name)).string();
+}
+
+std::vector<Eigen::Isometry3d> SomePoses(const DetectorVolumes& v, int n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<Eigen::Isometry3d> X(n);
+  for (auto& x : X) x = SampleNoisePose(v.Centre_W(), rng);
+  return X;
+}
+
+TEST(GraspNetworks, DetectShapesAndRanges) {
+  const auto nets = GraspNetworks::CreateUntrained(3);
+  const TsdfGrid scene = BlobGrid(false), target = BlobGrid(true);
+  const DetectorVolumes v = nets->Detect(scene, target);
+  const size_t n = 40 * 40 * 40;
+  EXPECT_EQ(v.side, 40);
+  EXPECT_TRUE(v.origin_W_m.isApprox(scene.origin_W_m));
+  ASSERT_EQ(v.validness.size(), n);
+  ASSERT_EQ(v.grs_N.size(), n);
+  ASSERT_EQ(v.quat_wxyz.size(), 4 * n);
+  ASSERT_EQ(v.width_m.size(), n);
+  ASSERT_EQ(v.scene_embedding.size(), static_cast<size_t>(kSceneEmbeddingSize));
+  for (size_t i = 0; i < n; i += 97) {
+    EXPECT_GE(v.validness[i], 0.0f);
+    EXPECT_LE(v.validness[i], 1.0f);
+    EXPECT_GE(v.grs_N[i], 0.0f);
+    const double qn = Eigen::Vector4d(v.quat_wxyz[4 * i], v.quat_wxyz[4 * i + 1], v.quat_wxyz[4 * i + 2],
+                                      v.quat_wxyz[4 * i + 3]).norm();
+    EXPECT_NEAR(qn, 1.0, 1e-5);
+    EXPECT_GE(v.width_m[i], 0.0f);
+    EXPECT_LE(v.width_m[i], 0.0851f);
+  }
+  EXPECT_TRUE(v.Centre_W().isApprox(scene.origin_W_m + Eigen::Vector3d::Constant(0.15)));
+}
+
+TEST(GraspNetworks, DetectRejectsMismatchedGrids) {
+  const auto nets = GraspNetworks::CreateUntrained(3);
+  TsdfGrid scene = BlobGrid(false), target = BlobGrid(true);
+  target.origin_W_m.x() += 0.01;
+  EXPECT_THROW(nets->Detect(scene, target), twin::InputError);
+  target = BlobGrid(true);
+  target.values.resize(100);
+  EXPECT_THROW(nets->Detect(scene, target), twin::InputError);
+}
+
+TEST(GraspNetworks, UntrainedIsDeterministicFromSeed) {
+  const auto a = GraspNetworks::CreateUntrained(11), b = GraspNetworks::CreateUntrained(11),
+             c = GraspNetworks::CreateUntrained(12);
+  const TsdfGrid scene = BlobGrid(false), target = BlobGrid(true);
+  const DetectorVolumes va = a->Detect(scene, target), vb = b->Detect(scene, target), vc = c->Detect(scene, target);
+  EXPECT_EQ(va.validness, vb.validness);
+  EXPECT_EQ(va.scene_embedding, vb.scene_embedding);
+  EXPECT_NE(va.validness, vc.validness);
+  const auto X = SomePoses(va, 4, 5);
+  const auto ta = a->DenoisingTwists(va, X, 50, 1), tb = b->DenoisingTwists(vb, X, 50, 1);
+  for (size_t i = 0; i < X.size(); ++i) EXPECT_EQ(ta[i], tb[i]);
+}
+
+TEST(GraspNetworks, EigenMlpMatchesLibTorch) {
+  const auto nets = GraspNetworks::CreateUntrained(21);
+  const DetectorVolumes v = nets->Detect(BlobGrid(false), BlobGrid(true));
+  const auto X = SomePoses(v, 8, 9);
+  for (int k : {1, 37, 100})
+    for (int bin : {-1, 0, 2}) {
+      const auto e = PredictDisplacements(*nets, v, X, k, bin, MlpBackend::kEigen);
+      const auto t = PredictDisplacements(*nets, v, X, k, bin, MlpBackend::kLibTorch);
+      ASSERT_EQ(e.size(), X.size());
+      for (size_t i = 0; i < X.size(); ++i) EXPECT_LT((e[i] - t[i]).cwiseAbs().maxCoeff(), 2e-5) << "k " << k;
+    }
+}
+
+TEST(GraspNetworks, DenoisingTwistIsStepFractionOfDisplacementPlusNoise) {
+  const auto nets = GraspNetworks::CreateUntrained(4);
+  const DetectorVolumes v = nets->Detect(BlobGrid(false), BlobGrid(true));
+  const auto X = SomePoses(v, 3, 2);
+  const auto D = PredictDisplacements(*nets, v, X, 40, 0, MlpBackend::kEigen);
+  const auto V = nets->DenoisingTwists(v, X, 40, 0);
+  for (size_t i = 0; i < X.size(); ++i) EXPECT_LT((V[i] - StepFraction(40) * D[i]).norm(), 1e-9);
+  std::mt19937_64 rng(1);
+  const auto Vn = nets->DenoisingTwists(v, X, 40, 0, &rng);
+  EXPECT_GT((Vn[0] - V[0]).norm(), 1e-6);
+  // The last step adds no noise.
+  std::mt19937_64 rng1(1);
+  const auto V1 = nets->DenoisingTwists(v, X, 1, 0), V1n = nets->DenoisingTwists(v, X, 1, 0, &rng1);
+  EXPECT_EQ(V1[0], V1n[0]);
+  EXPECT_THROW(nets->DenoisingTwists(v, X, 0, 0), twin::InputError);
+  EXPECT_THROW(nets->DenoisingTwists(v, X, 101, 0), twin::InputError);
+  EXPECT_THROW(nets->DenoisingTwists(v, X, 5, 3), twin::InputError);
+}
+
+TEST(GraspNetworks, SampleInitialAndGraspPoses) {
+  const auto nets = GraspNetworks::CreateUntrained(4);
+  const DetectorVolumes v = nets->Detect(BlobGrid(false), BlobGrid(true));
+  std::mt19937_64 rng(7);
+  const auto X0 = nets->SampleInitialPoses(v, 64, rng);
+  ASSERT_EQ(X0.size(), 64u);
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& x : X0) {
+    mean += x.translation() / 64.0;
+    EXPECT_NEAR((x.linear().transpose() * x.linear() - Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-9);
+  }
+  EXPECT_LT((mean - v.Centre_W()).norm(), 0.05);
+  std::mt19937_64 rng2(8);
+  const auto X = SampleGraspPoses(*nets, v, 5, 2, rng2);
+  ASSERT_EQ(X.size(), 5u);
+  for (const auto& x : X) {
+    EXPECT_TRUE(x.matrix().allFinite());
+    EXPECT_NEAR(x.linear().determinant(), 1.0, 1e-6);
+  }
+}
+
+TEST(GraspNetworks, ParityFoldedUpsampleConvEqualsReference) {
+  EXPECT_LT(UpsampleConvParityMaxError(1, 5, 3, 4, 6), 1e-4);
+  EXPECT_LT(UpsampleConvParityMaxError(2, 3, 4, 2, 5), 1e-4);
+}
+
+TEST(GraspNetworksFile, SaveLoadRoundTripGivesIdenticalOutputs) {
+  const auto nets = GraspNetworks::CreateUntrained(31);
+  ModelInfo info;
+  info.epochs = 7;
+  info.training_samples = 123;
+  info.dataset = "unit-test";
+  info.bin_conditioning = false;
+  const std::string path = TempPath("roundtrip.pt");
+  SaveGraspNetworks(*nets, info, path);
+  const auto loaded = GraspNetworks::Load(path);
+  EXPECT_EQ(loaded->info().epochs, 7);
+  EXPECT_EQ(loaded->info().training_samples, 123);
+  EXPECT_EQ(loaded->info().dataset, "unit-test");
+  EXPECT_FALSE(loaded->info().bin_conditioning);
+  EXPECT_TRUE(loaded->info().joint_training);
+  const TsdfGrid scene = BlobGrid(false), target = BlobGrid(true);
+  const DetectorVolumes a = nets->Detect(scene, target), b = loaded->Detect(scene, target);
+  EXPECT_EQ(a.validness, b.validness);
+  EXPECT_EQ(a.quat_wxyz, b.quat_wxyz);
+  EXPECT_EQ(a.scene_embedding, b.scene_embedding);
+  const auto X = SomePoses(a, 4, 3);
+  const auto da = PredictDisplacements(*nets, a, X, 10, -1, MlpBackend::kEigen);
+  const auto db = PredictDisplacements(*loaded, b, X, 10, -1, MlpBackend::kEigen);
+  for (size_t i = 0; i < X.size(); ++i) EXPECT_EQ(da[i], db[i]);
+  fs::remove(path);
+}
+
+// The error names the path (and the field where there is one).
+void ExpectLoadError(const std::string& path, const std::string& field) {
+  try {
+    GraspNetworks::Load(path);
+    FAIL() << "Load accepted " << path;
+  } catch (const twin::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path), std::string::npos) << what;
+    EXPECT_NE(what.find(field), std::string::npos) << what;
+  }
+}
+
+TEST(GraspNetworksFile, LoadErrorsAreInputErrorsWithThePath) {
+  const auto nets = GraspNetworks::CreateUntrained(1);
+  ExpectLoadError(TempPath("missing.pt"), "not found");
+  const std::string garbage = TempPath("garbage.pt");
+  { std::ofstream(garbage) << "not a zip archive"; }
+  ExpectLoadError(garbage, "not a twinpick weights file");
+  const std::string version = TempPath("version.pt");
+  WeightsFileDefect d;
+  d.format_version = kModelFormatVersion + 1;
+  SaveGraspNetworksWithDefect(*nets, version, d);
+  ExpectLoadError(version, "format_version");
+  const std::string shape = TempPath("shape.pt");
+  d = WeightsFileDefect{};
+  d.reshape_tensor = "detector.enc2_w";
+  SaveGraspNetworksWithDefect(*nets, shape, d);
+  ExpectLoadError(shape, "detector.enc2_w");
+  const std::string omitted = TempPath("omitted.pt");
+  d = WeightsFileDefect{};
+  d.omit_tensor = "diffusion.lin1.weight";
+  SaveGraspNetworksWithDefect(*nets, omitted, d);
+  ExpectLoadError(omitted, "diffusion.lin1.weight");
+  for (const auto& p : {garbage, version, shape, omitted}) fs::remove(p);
+}
+
+}  // namespace
+}  // namespace twinpick::planner::learning

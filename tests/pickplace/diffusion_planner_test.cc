@@ -1,0 +1,189 @@
+// The diffusion planner: the QP path with a fixed twist field toward a known good grasp (place
+// target modes, the validness mask and its ablation), and the interface contract with untrained
+// networks.
+#include "planner/pickplace/diffusion_planner.h"
+
+#include <cmath>
+
+
+#include <gtest/gtest.h>
+
+#include "known_grasp.h"
+#include "planner/pickplace/place_targets.h"
+
+namespace twinpick::planner::pickplace {
+namespace {
+
+using testing::FindKnownGrasp;
+using testing::KnownGrasp;
+using testing::SceneFixture;
+
+double Yaw(const Eigen::Isometry3d& X) { return std::atan2(X.linear()(1, 0), X.linear()(0, 0)); }
+double AngleDiff(double a, double b) { return std::abs(std::remainder(a - b, 2.0 * 3.14159265358979)); }
+
+class DiffusionPlannerTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    fixture_ = testing::MakeSceneFixture(1, 3).release();
+    const auto g = FindKnownGrasp(*fixture_);
+    ASSERT_TRUE(g.has_value()) << "no known good grasp on the test scene";
+    grasp_ = new KnownGrasp(*g);
+    volumes_ = new learning::DetectorVolumes(testing::VolumesAround(fixture_->perception, *grasp_, 0.95, 25.0, 2.5));
+    world_ = new PlanningWorld(BuildPlanningWorld(*fixture_->model, *fixture_->data, fixture_->idx, fixture_->scene));
+  }
+  static void TearDownTestSuite() {
+    delete world_;
+    delete volumes_;
+    delete grasp_;
+    delete fixture_;
+  }
+
+  PickPlaceRequest Request() const {
+    PickPlaceRequest r;
+    r.model = fixture_->model.get();
+    r.data = fixture_->data.get();
+    r.idx = &fixture_->idx;
+    r.scene = &fixture_->scene;
+    r.perception = &fixture_->perception;
+    r.volumes = volumes_;
+    const Eigen::Isometry3d X_g = grasp_->X_WH;
+    r.twist_field = [X_g](const std::vector<Eigen::Isometry3d>& X, int k) { return testing::TwistsToward(X_g, X, k); };
+    r.options.batch = 2;
+    r.options.ablations.bin_conditioning = false;  // one pass: the field ignores bins
+    return r;
+  }
+  Eigen::Isometry3d UprightReference() const {
+    return UprightPlacePose(world_->X_WO_pick, world_->upright_axis_O, fixture_->scene.place_target_W_m, 0.005);
+  }
+
+  static SceneFixture* fixture_;
+  static KnownGrasp* grasp_;
+  static learning::DetectorVolumes* volumes_;
+  static PlanningWorld* world_;
+};
+SceneFixture* DiffusionPlannerTest::fixture_ = nullptr;
+KnownGrasp* DiffusionPlannerTest::grasp_ = nullptr;
+learning::DetectorVolumes* DiffusionPlannerTest::volumes_ = nullptr;
+PlanningWorld* DiffusionPlannerTest::world_ = nullptr;
+
+TEST_F(DiffusionPlannerTest, TwistFieldReachesTheKnownGraspAndPlansAnyYaw) {
+  const PickPlaceResult r = DiffusionPlanner().Plan(Request());
+  ASSERT_TRUE(r.ok) << ToString(r.failure) << ": " << r.message;
+  EXPECT_EQ(r.failure, FailureClass::kNone);
+  EXPECT_FALSE(r.plan.empty());
+  EXPECT_EQ(r.candidates, 2);
+  EXPECT_GE(r.survivors, 1);
+  EXPECT_GE(r.pick_trajectory_solves, 1);
+  EXPECT_LT((r.chosen.X_WH_pick.translation() - grasp_->X_WH.translation()).norm(), 0.005);
+  EXPECT_GT(r.chosen.validness, 0.5);
+  EXPECT_NEAR(r.chosen.grs_N, 25.0, 1e-6);
+  // Upright at the place target; the couplings hold.
+  const Eigen::Isometry3d ref = UprightReference();
+  EXPECT_LT((r.chosen.configs.X_WO_place.translation() - ref.translation()).norm(), 2e-3);
+  const Eigen::Vector3d up = r.chosen.configs.X_WO_place.linear() * world_->upright_axis_O;
+  EXPECT_GT(up.z(), std::cos(0.02));
+  EXPECT_LT(r.chosen.configs.hand_object_mismatch, 1e-3);
+  for (const char* stage : {"world_model", "detect", "initial_configurations", "denoising", "polish", "selection",
+                            "motion", "total"})
+    EXPECT_TRUE(r.timings_s.count(stage)) << stage;
+  std::cout << "any-yaw: yaw " << Yaw(r.chosen.configs.X_WO_place) << " vs reference " << Yaw(ref) << ", total "
+            << r.timings_s.at("total") << " s\n";
+  for (const auto& [k, v] : r.timings_s) std::cout << "  " << k << " " << v << "\n";
+}
+
+TEST_F(DiffusionPlannerTest, SinglePoseKeepsTheGivenYawAndAnyYawFreesIt) {
+  // A single pose turned 0.5 rad from the reference yaw: the solved place is exactly that pose.
+  PickPlaceRequest single = Request();
+  Eigen::Isometry3d X_target = UprightReference();
+  X_target.linear() = Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()).toRotationMatrix() * X_target.linear();
+  single.options.place.kind = PlaceTargetKind::kSinglePose;
+  single.options.place.X_WO_place = X_target;
+  single.options.place.use_X_WO_place = true;
+  const PickPlaceResult rs = DiffusionPlanner().Plan(single);
+  ASSERT_TRUE(rs.ok) << ToString(rs.failure) << ": " << rs.message;
+  const Eigen::Isometry3d& Xs = rs.chosen.configs.X_WO_place;
+  EXPECT_LT((Xs.translation() - X_target.translation()).norm(), 2e-3);
+  EXPECT_LT(Eigen::AngleAxisd(Xs.linear().transpose() * X_target.linear()).angle(), 0.02);
+  // Any yaw: upright at the target, the yaw left to the QP (it keeps the carried yaw, not the target's).
+  PickPlaceRequest any = Request();
+  const PickPlaceResult ra = DiffusionPlanner().Plan(any);
+  ASSERT_TRUE(ra.ok) << ToString(ra.failure) << ": " << ra.message;
+  const Eigen::Isometry3d& Xa = ra.chosen.configs.X_WO_place;
+  EXPECT_LT((Xa.translation() - X_target.translation()).norm(), 2e-3);
+  EXPECT_GT(AngleDiff(Yaw(Xa), Yaw(X_target)), 0.05) << "any-yaw ended at the single pose's yaw";
+}
+
+TEST_F(DiffusionPlannerTest, RegionKeepsTheObjectInsideTheBounds) {
+  PickPlaceRequest r = Request();
+  r.options.place.kind = PlaceTargetKind::kRegion;
+  r.options.place.region_half_extent_m = Eigen::Vector2d(0.03, 0.02);
+  const PickPlaceResult res = DiffusionPlanner().Plan(r);
+  ASSERT_TRUE(res.ok) << ToString(res.failure) << ": " << res.message;
+  const Eigen::Vector3d d = res.chosen.configs.X_WO_place.translation() - UprightReference().translation();
+  EXPECT_LE(std::abs(d.x()), 0.03 + 1e-3);
+  EXPECT_LE(std::abs(d.y()), 0.02 + 1e-3);
+  EXPECT_LT(std::abs(d.z()), 2e-3);
+  const Eigen::Vector3d up = res.chosen.configs.X_WO_place.linear() * world_->upright_axis_O;
+  EXPECT_GT(up.z(), std::cos(0.02));
+  std::cout << "region offset " << d.transpose() << "\n";
+}
+
+TEST_F(DiffusionPlannerTest, DiscreteSetPicksOneOfTheGivenPoses) {
+  PickPlaceRequest r = Request();
+  r.options.place.kind = PlaceTargetKind::kDiscretePoses;
+  for (double yaw : {0.7, -0.9}) {
+    Eigen::Isometry3d X = UprightReference();
+    X.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * X.linear();
+    r.options.place.discrete_X_WO.push_back(X);
+  }
+  const PickPlaceResult res = DiffusionPlanner().Plan(r);
+  ASSERT_TRUE(res.ok) << ToString(res.failure) << ": " << res.message;
+  ASSERT_GE(res.chosen.place_index, 0);
+  ASSERT_LT(res.chosen.place_index, 2);
+  const Eigen::Isometry3d& given = r.options.place.discrete_X_WO[res.chosen.place_index];
+  const Eigen::Isometry3d& X = res.chosen.configs.X_WO_place;
+  EXPECT_LT((X.translation() - given.translation()).norm(), 2e-3);
+  EXPECT_LT(Eigen::AngleAxisd(X.linear().transpose() * given.linear()).angle(), 0.02);
+}
+
+TEST_F(DiffusionPlannerTest, ValidnessMaskDropsCandidatesOutsideValidVoxelsUnlessAblated) {
+  // Volumes valid only around a point 10 cm away from where the field drives the hand.
+  KnownGrasp elsewhere = *grasp_;
+  elsewhere.X_WH.translation() += Eigen::Vector3d(0.0, 0.0, 0.10);
+  const learning::DetectorVolumes off = testing::VolumesAround(fixture_->perception, elsewhere, 0.95, 25.0, 2.0);
+  PickPlaceRequest r = Request();
+  r.volumes = &off;
+  const PickPlaceResult masked = DiffusionPlanner().Plan(r);
+  EXPECT_FALSE(masked.ok);
+  EXPECT_EQ(masked.failure, FailureClass::kInvalidGrasp) << masked.message;
+  EXPECT_EQ(masked.survivors, 0);
+  EXPECT_EQ(masked.pick_trajectory_solves, 0);
+  r.options.ablations.validness_mask = false;
+  const PickPlaceResult unmasked = DiffusionPlanner().Plan(r);
+  EXPECT_TRUE(unmasked.ok) << ToString(unmasked.failure) << ": " << unmasked.message;
+}
+
+TEST_F(DiffusionPlannerTest, GrsBinsFallBackFromTheHighestBin) {
+  // A field that only converges for bin 0 (others drive the hand away): the planner tries 2, 1, 0.
+  PickPlaceRequest r = Request();
+  r.options.ablations.bin_conditioning = true;
+  std::vector<int> bins_seen;
+  const Eigen::Isometry3d X_g = grasp_->X_WH;
+  // The field cannot see the bin; the networks can. Use untrained networks' bins via call order:
+  // each bin is one reverse process of K calls.
+  int calls = 0;
+  r.twist_field = [&](const std::vector<Eigen::Isometry3d>& X, int k) {
+    const int pass = calls++ / r.options.denoising_steps;
+    if (pass < 2) {  // bins 2 and 1: hold still far above the table (no valid voxel there)
+      return std::vector<learning::Vector6d>(X.size(), learning::Vector6d::Zero());
+    }
+    return testing::TwistsToward(X_g, X, k);
+  };
+  const PickPlaceResult res = DiffusionPlanner().Plan(r);
+  ASSERT_TRUE(res.ok) << ToString(res.failure) << ": " << res.message;
+  EXPECT_EQ(res.grs_bin_used, 0);
+  EXPECT_EQ(res.candidates, 3 * r.options.batch);
+}
+
+}  // namespace
+}  // namespace twinpick::planner::pickplace

@@ -1,0 +1,106 @@
+// The shared interface with untrained networks (GraspNetworks::CreateUntrained): whatever the
+// networks say, a result is well formed: ok with a plan, or a classified failure with a message;
+// stage timings filled; counts consistent. And bad requests throw InputError.
+#include <gtest/gtest.h>
+
+#include "pickplace_fixture.h"
+#include "planner/learning/grasp_networks.h"
+#include "planner/pickplace/pick_place_planner.h"
+#include "twin/input_error.h"
+
+namespace twinpick::planner::pickplace {
+namespace {
+
+class PlannerContractTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    fixture_ = testing::MakeSceneFixture(1, 5).release();
+    networks_ = learning::GraspNetworks::CreateUntrained(7).release();
+  }
+  static void TearDownTestSuite() {
+    delete networks_;
+    delete fixture_;
+  }
+  PickPlaceRequest Request() const {
+    PickPlaceRequest r;
+    r.model = fixture_->model.get();
+    r.data = fixture_->data.get();
+    r.idx = &fixture_->idx;
+    r.scene = &fixture_->scene;
+    r.perception = &fixture_->perception;
+    r.networks = networks_;
+    r.options.batch = 4;
+    r.options.denoising_steps = 20;
+    return r;
+  }
+  static void ExpectWellFormed(const PickPlaceResult& r, const std::vector<std::string>& stages) {
+    if (r.ok) {
+      EXPECT_EQ(r.failure, FailureClass::kNone);
+      EXPECT_FALSE(r.plan.empty());
+      EXPECT_TRUE(r.chosen.configs.ok);
+    } else {
+      EXPECT_NE(r.failure, FailureClass::kNone);
+      EXPECT_TRUE(r.plan.empty());
+    }
+    EXPECT_FALSE(r.message.empty());
+    EXPECT_LE(r.survivors, r.candidates);
+    EXPECT_GE(r.pick_trajectory_solves, 0);
+    EXPECT_LE(r.trajectory_ik_s, r.timings_s.at("total") + 1e-9);
+    for (const auto& s : stages) {
+      ASSERT_TRUE(r.timings_s.count(s)) << s;
+      EXPECT_GE(r.timings_s.at(s), 0.0) << s;
+      EXPECT_LE(r.timings_s.at(s), r.timings_s.at("total") + 1e-9) << s;
+    }
+  }
+  static testing::SceneFixture* fixture_;
+  static learning::GraspNetworks* networks_;
+};
+testing::SceneFixture* PlannerContractTest::fixture_ = nullptr;
+learning::GraspNetworks* PlannerContractTest::networks_ = nullptr;
+
+TEST_F(PlannerContractTest, DiffusionWithUntrainedNetworksIsWellFormed) {
+  const auto planner = MakePickPlacePlanner("diffusion");
+  EXPECT_EQ(planner->name(), "diffusion");
+  const PickPlaceResult r = planner->Plan(Request());
+  ExpectWellFormed(r, {"world_model", "detect", "initial_configurations", "denoising", "polish", "selection", "total"});
+  // Without a plan every bin ran its batch; with one, at least the first.
+  if (!r.ok) EXPECT_EQ(r.candidates, 3 * 4);
+  else EXPECT_GE(r.candidates, 4);
+  std::cout << "untrained diffusion: " << (r.ok ? "ok" : ToString(r.failure)) << " - " << r.message << "\n";
+}
+
+TEST_F(PlannerContractTest, DiffusionAblationsRunOnePassWithoutBins) {
+  PickPlaceRequest req = Request();
+  req.options.ablations = {false, false, false};
+  const PickPlaceResult r = MakePickPlacePlanner("diffusion")->Plan(req);
+  ExpectWellFormed(r, {"denoising", "total"});
+  if (!r.ok) EXPECT_EQ(r.candidates, 4);
+  // No validness mask: every converged candidate survives, so "invalid grasp" cannot occur.
+  EXPECT_NE(r.failure, FailureClass::kInvalidGrasp);
+}
+
+TEST_F(PlannerContractTest, BaselineWithUntrainedNetworksIsWellFormed) {
+  PickPlaceRequest req = Request();
+  req.options.baseline_max_grasps = 4;
+  const PickPlaceResult r = MakePickPlacePlanner("baseline")->Plan(req);
+  ExpectWellFormed(r, {"world_model", "detect", "ff_detection", "total"});
+  std::cout << "untrained baseline: " << (r.ok ? "ok" : ToString(r.failure)) << " - " << r.message << "\n";
+}
+
+TEST_F(PlannerContractTest, BadRequestsThrowInputError) {
+  PickPlaceRequest req = Request();
+  req.perception = nullptr;
+  EXPECT_THROW(MakePickPlacePlanner("diffusion")->Plan(req), twin::InputError);
+  req = Request();
+  req.options.batch = 0;
+  EXPECT_THROW(MakePickPlacePlanner("diffusion")->Plan(req), twin::InputError);
+  req = Request();
+  req.options.place.kind = PlaceTargetKind::kDiscretePoses;  // no poses given
+  EXPECT_THROW(MakePickPlacePlanner("diffusion")->Plan(req), twin::InputError);
+  EXPECT_THROW(MakePickPlacePlanner("nope"), twin::InputError);
+  EXPECT_THROW(ParsePlaceTargetKind("sideways"), twin::InputError);
+  EXPECT_EQ(ParsePlaceTargetKind("region"), PlaceTargetKind::kRegion);
+}
+
+}  // namespace
+}  // namespace twinpick::planner::pickplace

@@ -36,18 +36,21 @@ struct TrainFlags {
   learning::TrainOptions opt;
 };
 
-// The dataset's id: "id" of DIR/dataset.json when present, else the folder name.
+// The dataset's id: the folder name, with the datagen card's seed and object set (DIR/card.json,
+// docs/datagen.md) when present, and the number of scenes used.
 std::string DatasetId(const std::string& dir, size_t scenes) {
-  const fs::path card = fs::path(dir) / "dataset.json";
+  std::string id = fs::path(dir).lexically_normal().filename().string();
+  const fs::path card = fs::path(dir) / "card.json";
   if (fs::exists(card)) {
     try {
       std::ifstream in(card);
       const nlohmann::json j = nlohmann::json::parse(in);
-      if (j.contains("id") && j["id"].is_string()) return j["id"].get<std::string>() + " (" + std::to_string(scenes) + " scenes)";
+      if (j.contains("seed")) id += " seed " + j["seed"].dump();
+      if (j.contains("object_set") && j["object_set"].is_string()) id += " objects " + j["object_set"].get<std::string>();
     } catch (const std::exception&) {
     }
   }
-  return fs::path(dir).lexically_normal().filename().string() + " (" + std::to_string(scenes) + " scenes)";
+  return id + " (" + std::to_string(scenes) + " scenes)";
 }
 
 std::string TermsJson(const learning::LossTerms& t) {

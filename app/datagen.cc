@@ -231,7 +231,7 @@ void WriteDatasetCard(const std::string& out_dir, const DatagenOptions& options,
   j["valid_grasps"] = valid;
   j["valid_fraction"] = grasps ? double(valid) / grasps : 0.0;
   j["power_fraction"] = grasps ? double(power) / grasps : 0.0;
-  j["held_but_colliding"] = held_invalid;
+  j["held_but_invalid"] = held_invalid;  // colliding, or weaker than the target's weight
   j["mean_grasps_per_scene"] = scenes ? double(grasps) / scenes : 0.0;
   j["mean_valid_per_scene"] = scenes ? double(valid) / scenes : 0.0;
   j["negative_points"] = negatives;

@@ -120,8 +120,9 @@ void ObjectGraspSimulator::RecordFreeAirClosing() {
     for (int a : finger_qpos_) s.qpos.push_back(d.qpos[a]);
     for (int a : finger_dof_) s.qvel.push_back(d.qvel[a]);
     s.act.assign(d.act, d.act + m.na);
-    if (!closing_.empty() && s.opening_m > closing_.back().opening_m) break;  // stopped closing
+    const bool closed = s.opening_m < options_.min_opening_m;
     closing_.push_back(std::move(s));
+    if (closed) break;  // fingers together: the rest is squeezing
     mj_step(&m, &d);
   }
 }

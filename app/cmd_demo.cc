@@ -1,4 +1,5 @@
-// `twinpick demo`: the default scene end to end: scene -> oracle plan -> replay with physics
+// `twinpick demo`: the default scene end to end: scene -> diffusion plan (perception + trained
+// networks + coupled Diff-IK) -> replay with physics
 // -> judge -> video + log under recordings/<run-id>/.
 #include <chrono>
 #include <iomanip>
@@ -20,10 +21,12 @@ void RegisterDemoCommand(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand("demo", "Default cell and scene end to end: scene -> plan -> physics -> verdict -> video + log");
   cmd->footer(
       "Run the default cell and scene end to end: generate the scene, plan the pick-and-place of the\n"
-      "target (the object with the highest centroid) from its ground-truth pose and shape,\n"
+      "target (the object with the highest centroid) with the paper's planner (cam_pick depth -> TSDF\n"
+      "-> trained SE(3) diffusion + detector -> coupled pick/place Diff-IK -> PRM; --planner oracle plans\n"
+      "from the ground-truth shape instead),\n"
       "execute it in the twin with physics, judge it, and write video + log under recordings/<run-id>/.");
   struct Flags {
-    std::string planner = "oracle";
+    std::string planner = "diffusion";
     int scenario = kDefaultScenario;
     std::uint64_t seed = kDefaultSeed;
     bool no_video = false;
@@ -31,7 +34,7 @@ void RegisterDemoCommand(CLI::App& app, int& exit_code) {
     VideoOptions video;
   };
   auto flags = std::make_shared<Flags>();
-  cmd->add_option("--planner", flags->planner, "oracle (grasp sampler + coupled Diff-IK + PRM) or scripted")
+  cmd->add_option("--planner", flags->planner, "diffusion (the paper's planner), baseline (DFS over the FF detector's grasps), oracle (ground-truth grasps) or scripted")
       ->capture_default_str();
   cmd->add_option("--scenario", flags->scenario, "1 centre, 2 far pick, 3 obstacles beside the rack")->capture_default_str();
   cmd->add_option("--seed", flags->seed, "scene seed")->capture_default_str();

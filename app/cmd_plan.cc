@@ -23,7 +23,7 @@ void RegisterPlanCommand(CLI::App& app, int& exit_code) {
     std::uint64_t seed = 0;
   };
   auto flags = std::make_shared<Flags>();
-  cmd->add_option("--planner", flags->planner, "oracle or scripted")->capture_default_str();
+  cmd->add_option("--planner", flags->planner, "oracle, scripted, diffusion or baseline")->capture_default_str();
   cmd->add_option("--scenario", flags->scenario, "1 centre, 2 far pick, 3 obstacles beside the rack")->capture_default_str();
   cmd->add_option("--seed", flags->seed, "scene seed")->capture_default_str();
   cmd->add_option("--scene", flags->scene, "scene JSON instead of --scenario/--seed");

@@ -37,7 +37,7 @@ void RegisterPreflightCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--scenario", flags->scenario, "scenario 1..3 of a generated scene (with --seed, instead of --scene)");
   cmd->add_option("--seed", flags->seed, "seed of the generated scene");
   cmd->add_option("--plan", flags->plan, "plan file to validate (trajectory-log JSON or CSV); default: plan now");
-  cmd->add_option("--planner", flags->planner, "planner used when no --plan is given (oracle, scripted)")->capture_default_str();
+  cmd->add_option("--planner", flags->planner, "planner used when no --plan is given (oracle, scripted, diffusion, baseline)")->capture_default_str();
   cmd->add_option("-o,--out", flags->out, "the HTML report to write (atomically)")->capture_default_str();
   cmd->add_option("--margin", flags->options.sweep.clearance_margin_m, "clearance margin to the environment [m]")
       ->capture_default_str();

@@ -203,7 +203,7 @@ TEST_F(CliTest, DemoSucceedsAndWritesVideoAndLog) {
     EXPECT_TRUE(fs::exists(e.path() / "keyframes" / "1_grasp.png"));
     const twin::TrajectoryLog back = twin::ReadLogJson((e.path() / "log.json").string());
     EXPECT_TRUE(back.verdict.success) << back.verdict.reason;
-    EXPECT_EQ(back.meta.planner, "oracle");
+    EXPECT_EQ(back.meta.planner, "diffusion");
   }
   EXPECT_EQ(runs, 1);
 }

@@ -69,13 +69,6 @@ std::string StatsTable(const ValidationReport* rep, const PreflightInfo& info) {
   return s;
 }
 
-std::vector<double> Column(const std::vector<std::array<double, 7>>& rows, int j, double scale = 1.0) {
-  std::vector<double> out;
-  out.reserve(rows.size());
-  for (const auto& r : rows) out.push_back(r[j] * scale);
-  return out;
-}
-
 std::vector<SvgLine> Events(const ValidationReport& rep) {
   std::vector<SvgLine> v;
   if (rep.t_close_s >= 0) v.push_back({rep.t_close_s, "close", "#555555"});

@@ -31,17 +31,16 @@ struct LoadedNetworks {
 LoadedNetworks CachedNetworks(const PlanSceneOptions& o, double* load_s) {
   static std::mutex mutex;
   static std::map<std::string, LoadedNetworks> cache;
-  std::string path = o.weights_path;
-  if (path.empty() && std::filesystem::exists(planner::learning::DefaultWeightsPath()))
-    path = planner::learning::DefaultWeightsPath();
-  const std::string key = path.empty() ? "untrained:" + std::to_string(o.untrained_seed) : path;
+  const std::string path =
+      o.untrained ? std::string() : (o.weights_path.empty() ? planner::learning::DefaultWeightsPath() : o.weights_path);
+  const std::string key = o.untrained ? "untrained:" + std::to_string(o.untrained_seed) : path;
   std::lock_guard<std::mutex> lock(mutex);
   auto it = cache.find(key);
   *load_s = 0.0;
   if (it == cache.end()) {
     const auto t0 = Clock::now();
     LoadedNetworks n;
-    if (path.empty()) {
+    if (o.untrained) {
       n.nets = planner::learning::GraspNetworks::CreateUntrained(o.untrained_seed);
       n.label = "untrained (seed " + std::to_string(o.untrained_seed) + ")";
     } else {

@@ -42,9 +42,12 @@ struct ScenePlan {
 // Options of the perception planners (the ground-truth planners ignore them).
 struct PlanSceneOptions {
   planner::pickplace::PlannerOptions planner;  // place target, ablations, batch, ...
-  // Weights file; "" = planner::learning::DefaultWeightsPath() when that file exists, else
-  // untrained networks (CreateUntrained(untrained_seed)), named so in ScenePlan::networks.
+  // Weights file; "" = planner::learning::DefaultWeightsPath(). A missing or mismatched file is
+  // a twin::InputError naming it (never a silent fallback).
   std::string weights_path;
+  // Tests only: freshly initialised networks (CreateUntrained(untrained_seed)) instead of a file,
+  // named so in ScenePlan::networks.
+  bool untrained = false;
   std::uint64_t untrained_seed = 1;
   int render_width_px = 640;   // cam_pick render size (640 x 480 gives the VGN f = 540 px)
   int render_height_px = 480;

@@ -172,6 +172,23 @@ TEST_F(CliTest, MissingMeshIsBadInput) {
   EXPECT_TRUE(DirIsEmpty(recordings_));
 }
 
+TEST_F(CliTest, MissingNetworkWeightsAreBadInputNamingTheFile) {
+  // A data directory with the cell and the objects but no assets/models/: the perception planners
+  // must refuse with the missing file's path instead of planning with untrained networks.
+  const fs::path data = dir_ / "data_no_models";
+  fs::create_directories(data / "assets");
+  fs::create_directory_symlink(twin::MjcfDir(), data / "mjcf");
+  fs::create_directory_symlink(fs::path(twin::AssetsDir()) / "objects", data / "assets" / "objects");
+  for (const char* planner : {"diffusion", "baseline"}) {
+    const fs::path out = dir_ / (std::string("plan_") + planner + ".json");
+    const RunResult r = RunTwinpick(std::string("plan --planner ") + planner + " --scenario 1 --seed 1 --out " + out.string(),
+                                    "TWINPICK_DATA_DIR=" + data.string());
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find("grasp_networks.pt"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
 TEST_F(CliTest, MalformedMjcfIsBadInput) {
   // A copy of the data directory whose cell.xml is broken.
   const fs::path data = dir_ / "data_broken";

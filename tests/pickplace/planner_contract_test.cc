@@ -74,7 +74,9 @@ TEST_F(PlannerContractTest, DiffusionAblationsRunOnePassWithoutBins) {
   req.options.ablations = {false, false, false};
   const PickPlaceResult r = MakePickPlacePlanner("diffusion")->Plan(req);
   ExpectWellFormed(r, {"denoising", "total"});
-  if (!r.ok) EXPECT_EQ(r.candidates, 4);
+  if (!r.ok) {
+    EXPECT_EQ(r.candidates, 4);
+  }
   // No validness mask: every converged candidate survives, so "invalid grasp" cannot occur.
   EXPECT_NE(r.failure, FailureClass::kInvalidGrasp);
 }

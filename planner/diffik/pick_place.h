@@ -15,17 +15,10 @@
 #include <array>
 
 #include "planner/diffik/diffik.h"
+#include "planner/diffik/pick_place_terms.h"
 #include "planner/diffik/se3.h"
 
 namespace twinpick::planner::diffik {
-
-struct PickPlaceErrors {
-  std::array<double, 6> position_m{};    // per configuration (see PickPlaceProblem::Errors)
-  std::array<double, 6> rotation_rad{};
-  double max_position_m = 0.0;
-  double max_rotation_rad = 0.0;
-  double hand_object_mismatch = 0.0;     // Frobenius norm of X_OH(pick) - X_OH(place) (4x4)
-};
 
 class PickPlaceProblem {
  public:
@@ -67,8 +60,7 @@ class PickPlaceProblem {
   Vector7d q_posture_rad_;
   std::array<Vector7d, 6> q_rad_;
   Eigen::Isometry3d X_WO_beta_;
-  Eigen::Isometry3d X_approach_;  // R_k: 'approach_back_m' back along the TCP z axis
-  Eigen::Isometry3d X_entry_up_;  // L_k of the entries: 'entry_up_m' up in world z
+  PickPlaceOffsets offsets_;      // R_k (approach) and L_k (entry) of the spec
   qp::DenseQpSolver solver_;
   int collision_rows_ = 0;
   int coupling_retries_ = 0;

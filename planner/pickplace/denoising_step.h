@@ -16,6 +16,7 @@
 
 #include "planner/diffik/diffik.h"
 #include "planner/diffik/pick_place.h"
+#include "planner/diffik/pick_place_terms.h"
 #include "planner/diffik/se3.h"
 #include "planner/qp/dense_qp.h"
 
@@ -72,8 +73,7 @@ class DenoisingProblem {
   std::array<Vector7d, 6> q_posture_rad_;
   std::array<Vector7d, 6> q_rad_;
   Eigen::Isometry3d X_WO_beta_;
-  Eigen::Isometry3d X_approach_;
-  Eigen::Isometry3d X_entry_up_;
+  diffik::PickPlaceOffsets offsets_;  // R_k (approach) and L_k (entry) of the spec
   qp::DenseQpSolver solver_;
   int steps_ = 0;
   int failed_steps_ = 0;

@@ -134,11 +134,7 @@ PickPlaceResult BaselinePlanner::Plan(const PickPlaceRequest& request) const {
   // The FF detector's grasps, highest GRS first.
   t0 = Clock::now();
   learning::DetectorVolumes detected;
-  const learning::DetectorVolumes* volumes = request.volumes;
-  if (!volumes) {
-    detected = request.networks->Detect(request.perception->scene, request.perception->target);
-    volumes = &detected;
-  }
+  const learning::DetectorVolumes* volumes = &RequestVolumes(request, &detected);
   result.timings_s["detect"] = Since(t0);
   t0 = Clock::now();
   grasp::FfDetectionOptions ff;

@@ -58,11 +58,7 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
   // Detector volumes (validness, GRS, scene embedding) from the two TSDF volumes.
   t0 = Clock::now();
   learning::DetectorVolumes detected;
-  const learning::DetectorVolumes* volumes = request.volumes;
-  if (!volumes) {
-    detected = request.networks->Detect(request.perception->scene, request.perception->target);
-    volumes = &detected;
-  }
+  const learning::DetectorVolumes* volumes = &RequestVolumes(request, &detected);
   result.timings_s["detect"] = Since(t0);
 
   std::mt19937_64 rng(o.seed);

@@ -55,4 +55,10 @@ void ValidateRequest(const PickPlaceRequest& r, bool needs_networks) {
   r.options.Validate();
 }
 
+const learning::DetectorVolumes& RequestVolumes(const PickPlaceRequest& request, learning::DetectorVolumes* storage) {
+  if (request.volumes) return *request.volumes;
+  *storage = request.networks->Detect(request.perception->scene, request.perception->target);
+  return *storage;
+}
+
 }  // namespace twinpick::planner::pickplace

@@ -138,4 +138,8 @@ std::unique_ptr<PickPlacePlanner> MakePickPlacePlanner(const std::string& name);
 // Checks the request's pointers and target; throws twin::InputError naming the field.
 void ValidateRequest(const PickPlaceRequest& request, bool needs_networks);
 
+// The request's detector volumes: request.volumes when given, else the networks' Detect on the
+// perception input, stored in *storage.
+const learning::DetectorVolumes& RequestVolumes(const PickPlaceRequest& request, learning::DetectorVolumes* storage);
+
 }  // namespace twinpick::planner::pickplace

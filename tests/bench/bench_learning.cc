@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 
+#include "tests/learning/blob_grid.h"
 #include "planner/learning/grasp_networks.h"
 #include "planner/learning/network_checks.h"
 #include "planner/learning/trainer.h"
@@ -16,29 +17,15 @@ namespace {
 
 namespace learning = planner::learning;
 using planner::perception::TsdfGrid;
+using planner::testing::BlobGrid;
 
-// A 40^3 grid with a blob on the table (scene) and its half (target).
-TsdfGrid BenchGrid(bool half) {
-  TsdfGrid g;
-  g.origin_W_m = Eigen::Vector3d(0.35, -0.15, 0.0);
-  g.values.resize(40 * 40 * 40);
-  for (int i = 0; i < 40; ++i)
-    for (int j = 0; j < 40; ++j)
-      for (int k = 0; k < 40; ++k) {
-        const double r = std::sqrt((i - 20.0) * (i - 20.0) + (j - 20.0) * (j - 20.0) + (k - 8.0) * (k - 8.0));
-        double v = std::clamp((r - 6.0) / 4.0, -1.0, 1.0);
-        if (half && i < 20) v = 1.0;
-        g.values[g.Index(i, j, k)] = static_cast<float>(v);
-      }
-  return g;
-}
 
 // Args: {oneDNN on, threads}.
 void BM_LearningDetect(benchmark::State& state) {
   learning::SetOneDnnConvolution(state.range(0) != 0);
   const auto nets = learning::GraspNetworks::CreateUntrained(1);
   learning::SetNetworkThreads(static_cast<int>(state.range(1)));
-  const TsdfGrid scene = BenchGrid(false), target = BenchGrid(true);
+  const TsdfGrid scene = BlobGrid(false), target = BlobGrid(true);
   for (auto _ : state) benchmark::DoNotOptimize(nets->Detect(scene, target));
   learning::SetOneDnnConvolution(true);
   learning::SetNetworkThreads(2);
@@ -49,7 +36,7 @@ BENCHMARK(BM_LearningDetect)->Args({1, 1})->Args({1, 2})->Args({0, 1})->Args({0,
 void BM_LearningDiffusion100StepsBatch8(benchmark::State& state) {
   const auto nets = learning::GraspNetworks::CreateUntrained(1);
   learning::SetNetworkThreads(static_cast<int>(state.range(1)));
-  const learning::DetectorVolumes v = nets->Detect(BenchGrid(false), BenchGrid(true));
+  const learning::DetectorVolumes v = nets->Detect(BlobGrid(false), BlobGrid(true));
   std::mt19937_64 rng(3);
   for (auto _ : state) {
     std::vector<Eigen::Isometry3d> X = nets->SampleInitialPoses(v, 8, rng);
@@ -71,7 +58,7 @@ BENCHMARK(BM_LearningDiffusion100StepsBatch8)->Args({0, 1})->Args({1, 1})->Args(
 // The full reverse process as the planner's floating-hand path calls it (8 poses).
 void BM_LearningSampleGraspPoses8(benchmark::State& state) {
   const auto nets = learning::GraspNetworks::CreateUntrained(1);
-  const learning::DetectorVolumes v = nets->Detect(BenchGrid(false), BenchGrid(true));
+  const learning::DetectorVolumes v = nets->Detect(BlobGrid(false), BlobGrid(true));
   std::mt19937_64 rng(4);
   for (auto _ : state) benchmark::DoNotOptimize(learning::SampleGraspPoses(*nets, v, 8, 2, rng));
 }

@@ -8,6 +8,7 @@
 #include <unistd.h>
 #include <random>
 
+#include "tests/learning/blob_grid.h"
 #include "planner/learning/diffusion_process.h"
 #include "planner/learning/grasp_networks.h"
 #include "planner/learning/network_checks.h"
@@ -18,23 +19,9 @@ namespace twinpick::planner::learning {
 namespace {
 
 namespace fs = std::filesystem;
+using planner::testing::BlobGrid;
 using perception::TsdfGrid;
 
-// A 40^3 grid with a sphere-like blob (scene) or its half (target).
-TsdfGrid BlobGrid(bool half) {
-  TsdfGrid g;
-  g.origin_W_m = Eigen::Vector3d(0.35, -0.15, 0.0);
-  g.values.resize(40 * 40 * 40);
-  for (int i = 0; i < 40; ++i)
-    for (int j = 0; j < 40; ++j)
-      for (int k = 0; k < 40; ++k) {
-        const double r = std::sqrt((i - 20.0) * (i - 20.0) + (j - 20.0) * (j - 20.0) + (k - 8.0) * (k - 8.0));
-        double v = std::clamp((r - 6.0) / 4.0, -1.0, 1.0);
-        if (half && i < 20) v = 1.0;
-        g.values[g.Index(i, j, k)] = static_cast<float>(v);
-      }
-  return g;
-}
 
 std::string TempPath(const std::string& name) {
   return (fs::temp_directory_path() / ("twinpick_learning_" + std::to_string(::getpid()) + "_" + name)).string();

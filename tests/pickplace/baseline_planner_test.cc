@@ -26,12 +26,7 @@ class BaselinePlannerTest : public ::testing::Test {
     delete fixture_;
   }
   PickPlaceRequest Request(const learning::DetectorVolumes* volumes) const {
-    PickPlaceRequest r;
-    r.model = fixture_->model.get();
-    r.data = fixture_->data.get();
-    r.idx = &fixture_->idx;
-    r.scene = &fixture_->scene;
-    r.perception = &fixture_->perception;
+    PickPlaceRequest r = testing::SceneRequest(*fixture_);
     r.volumes = volumes;
     r.options.ff_quality_threshold = 0.5;  // the hand-made peak is blurred by the detector's smoothing
     return r;

@@ -39,12 +39,7 @@ class DiffusionPlannerTest : public ::testing::Test {
   }
 
   PickPlaceRequest Request() const {
-    PickPlaceRequest r;
-    r.model = fixture_->model.get();
-    r.data = fixture_->data.get();
-    r.idx = &fixture_->idx;
-    r.scene = &fixture_->scene;
-    r.perception = &fixture_->perception;
+    PickPlaceRequest r = testing::SceneRequest(*fixture_);
     r.volumes = volumes_;
     const Eigen::Isometry3d X_g = grasp_->X_WH;
     r.twist_field = [X_g](const std::vector<Eigen::Isometry3d>& X, int k) { return testing::TwistsToward(X_g, X, k); };

@@ -9,6 +9,7 @@
 #include <mujoco/mujoco.h>
 
 #include "planner/perception/tsdf.h"
+#include "planner/pickplace/pick_place_planner.h"
 #include "twin/cell_model.h"
 #include "twin/data_paths.h"
 #include "twin/gripper_state.h"
@@ -77,6 +78,17 @@ inline std::unique_ptr<SceneFixture> MakeSceneFixture(int scenario, std::uint64_
   const Eigen::Vector3d p(f->data->xpos[3 * body], f->data->xpos[3 * body + 1], f->data->xpos[3 * body + 2]);
   f->perception = perception::BuildPerceptionInput(img, t, p);
   return f;
+}
+
+// A request for the fixture's scene and perception input (networks / volumes / options left to the test).
+inline pickplace::PickPlaceRequest SceneRequest(const SceneFixture& f) {
+  pickplace::PickPlaceRequest r;
+  r.model = f.model.get();
+  r.data = f.data.get();
+  r.idx = &f.idx;
+  r.scene = &f.scene;
+  r.perception = &f.perception;
+  return r;
 }
 
 }  // namespace twinpick::planner::testing

@@ -22,12 +22,7 @@ class PlannerContractTest : public ::testing::Test {
     delete fixture_;
   }
   PickPlaceRequest Request() const {
-    PickPlaceRequest r;
-    r.model = fixture_->model.get();
-    r.data = fixture_->data.get();
-    r.idx = &fixture_->idx;
-    r.scene = &fixture_->scene;
-    r.perception = &fixture_->perception;
+    PickPlaceRequest r = testing::SceneRequest(*fixture_);
     r.networks = networks_;
     r.options.batch = 4;
     r.options.denoising_steps = 20;

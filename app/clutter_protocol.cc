@@ -37,7 +37,19 @@ struct Executed {
   std::string run_dir;
   std::vector<std::pair<std::string, double>> stage_s;  // execution-side stages (pre-place refinement)
   std::string note;
+  bool explained = false;                                // drop / tip explained (not after a pre-place refinement)
+  DropExplanation explanation;
 };
+
+// Drops and tips get their explanation from the executed samples.
+void ExplainIfDropped(const twin::Scene& scene, const twin::JointTrajectory& plan,
+                      const std::vector<twin::ExecutedSample>& samples,
+                      const std::vector<twin::ContactEvent>& contacts, Executed* out) {
+  const std::string outcome = VerdictClass(out->verdict);
+  if (outcome != "drop" && outcome != "tipped") return;
+  out->explanation = ExplainDrop(scene, plan, samples, contacts);
+  out->explained = true;
+}
 
 // Execute the plan in the twin with physics (recorded, pre-place refined or plain) and judge it.
 Executed ExecuteAndJudge(const twin::Scene& scene, const ScenePlan& plan, const ClutterOptions& options,
@@ -63,6 +75,7 @@ Executed ExecuteAndJudge(const twin::Scene& scene, const ScenePlan& plan, const 
     out.verdict = r.log.verdict;
     out.X_WO = r.log.executed.back().X_WO;
     out.run_dir = r.run_dir;
+    ExplainIfDropped(scene, plan.plan.planned, r.log.executed, r.log.contacts, &out);
     return out;
   }
   twin::ModelPtr model = twin::LoadSceneModel(scene, twin::MjcfDir());
@@ -73,6 +86,7 @@ Executed ExecuteAndJudge(const twin::Scene& scene, const ScenePlan& plan, const 
       twin::ExecuteTrajectory(*model, *data, idx, plan.plan.planned, twin::ExecutorOptions{});
   out.verdict = twin::JudgeOutcome(*model, *data, idx, JudgeTaskFor(scene, scene.target_object), exec);
   out.X_WO = exec.samples.back().X_WO;
+  ExplainIfDropped(scene, plan.plan.planned, exec.samples, exec.contacts, &out);
   return out;
 }
 
@@ -192,6 +206,10 @@ std::vector<TrialRecord> RunClutterScene(const twin::Scene& generated, int scene
       const Executed e = ExecuteAndJudge(scene, p, options, label);
       t.outcome = VerdictClass(e.verdict);
       t.message = e.verdict.reason + (e.note.empty() ? "" : "; " + e.note);
+      if (e.verdict.tracking.measured) t.tracking_max_rad = e.verdict.tracking.max_rad;
+      t.explained = e.explained;
+      t.explanation = e.explanation;
+      if (e.explained) t.message += "; " + e.explanation.line;
       t.run_dir = e.run_dir;
       t.stage_s.insert(t.stage_s.end(), e.stage_s.begin(), e.stage_s.end());
       X_WO = e.X_WO;

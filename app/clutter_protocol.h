@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "app/drop_explanation.h"
 #include "app/scene_planning.h"
 #include "twin/scene.h"
 #include "twin/trajectory_log.h"
@@ -34,6 +35,9 @@ struct TrialRecord {
   std::string message;
   double plan_s = 0.0;                 // wall time of the planning call [s] (less networks load / renderer setup)
   double motion_s = 0.0;               // duration of the planned trajectory [s] (0 when no plan)
+  double tracking_max_rad = -1.0;      // executed plan: max joint error against the plan [rad]; -1 = not executed
+  bool explained = false;              // a drop / tip with its explanation (issue 11)
+  DropExplanation explanation;
   int pick_trajectory_solves = 0;      // pick trajectories the planner solved (tried) for this plan
   int place_trajectory_solves = 0;     // place trajectories likewise
   double trajectory_ik_s = 0.0;        // wall time of the planner's trajectory IK [s]

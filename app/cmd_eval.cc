@@ -46,6 +46,9 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--pose-error", config->pose_error,
                   "target pose estimate error (sigma): none, default = 3,3,1 or MM,YAW_DEG,TILT_DEG")
       ->capture_default_str();
+  cmd->add_option("--catalog", config->catalog,
+                  "object catalog whose \"eval\" objects make the scenes (default: the shipped held-out set), e.g. "
+                  "assets/objects/ycb_shared.json");
   cmd->add_option("--merge", *merge, "join these evaluation folders into --out instead of running")->expected(1, -1);
   cmd->callback([config, shard, merge, &exit_code]() {
     if (!merge->empty()) {

@@ -7,6 +7,7 @@
 #include "app/sensor_capture.h"
 #include "planner/pickplace/pick_place_planner.h"
 #include "twin/data_paths.h"
+#include "twin/given_scene_settle.h"
 #include "twin/input_error.h"
 #include "twin/object_catalog.h"
 #include "twin/render/frame_io.h"
@@ -86,7 +87,7 @@ void RegisterPlanCommand(CLI::App& app, int& exit_code) {
     } else {
       twin::Scene scene;
       if (!flags->scene.empty()) {
-        scene = twin::LoadSceneJson(flags->scene);
+        scene = twin::LoadSettledSceneJson(flags->scene, twin::MjcfDir());
       } else {
         if (flags->scenario < 1 || flags->scenario > 3)
           throw twin::InputError("--scenario", "scenario", "must be 1, 2 or 3, got " + std::to_string(flags->scenario));

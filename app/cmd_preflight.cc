@@ -12,6 +12,7 @@
 #include "app/validation_report.h"
 #include "twin/atomic_file.h"
 #include "twin/data_paths.h"
+#include "twin/given_scene_settle.h"
 #include "twin/input_error.h"
 #include "twin/object_catalog.h"
 #include "twin/run_dir.h"
@@ -62,7 +63,7 @@ void RegisterPreflightCommand(CLI::App& app, int& exit_code) {
     if (!flags->plan.empty()) input = std::make_unique<PlanInput>(LoadPlanFile(flags->plan));
     twin::Scene scene;
     if (!flags->scene.empty()) {
-      scene = twin::LoadSceneJson(flags->scene);
+      scene = twin::LoadSettledSceneJson(flags->scene, twin::MjcfDir());
     } else if (flags->scenario != 0) {
       std::cerr << "twinpick preflight: generating scene (scenario " << flags->scenario << ", seed " << flags->seed << ")\n";
       scene = twin::GenerateScene(flags->scenario, flags->seed,

@@ -13,6 +13,7 @@
 #include "twin/atomic_file.h"
 #include "twin/data_paths.h"
 #include "twin/input_error.h"
+#include "twin/judge.h"
 #include "twin/pose_estimate.h"
 #include "twin/render/depth_noise.h"
 #include "twin/object_catalog.h"
@@ -147,16 +148,24 @@ void EvaluationConfig::Validate() const {
   twin::ParsePoseErrorModel(pose_error);
   if (preplace_refine && record)
     throw twin::InputError("--preplace-refine", "record", "cannot be combined with --record (no video of a split execution)");
+  if (!catalog.empty()) {
+    if (!fs::is_regular_file(catalog)) throw twin::InputError("--catalog", "catalog", "no such file: " + catalog);
+    if (twin::LoadObjectCatalog(catalog).eval.empty())
+      throw twin::InputError(catalog, "eval", "must list at least one object (the evaluation's objects)");
+  }
 }
 
 nlohmann::json EvaluationConfig::GroupIdentity() const {
-  return {{"planner", planner},         {"scenario", scenario},
+  nlohmann::json j = {{"planner", planner},         {"scenario", scenario},
           {"scenes", scenes},           {"seed", seed},
           {"min_objects", min_objects}, {"max_objects", max_objects},
           {"no_grs_sort", no_grs_sort}, {"no_valid_mask", no_valid_mask},
           {"no_bin_conditioning", no_bin_conditioning}, {"weights", weights},
           {"preplace_refine", preplace_refine}, {"depth_noise", depth_noise},
           {"pose_error", pose_error}};
+  // Only when set, so checkpoints of the shipped objects keep their identity.
+  if (!catalog.empty()) j["catalog"] = catalog;
+  return j;
 }
 
 nlohmann::json EvaluationConfig::Identity() const {
@@ -172,6 +181,7 @@ std::string EvaluationConfig::Label() const {
   if (no_bin_conditioning) s += ", no bin conditioning";
   if (!weights.empty()) s += ", weights " + fs::path(weights).filename().string();
   if (preplace_refine) s += ", pre-place refinement";
+  if (!catalog.empty()) s += ", objects " + fs::path(catalog).filename().string();
   if (planner == "oracle" || planner == "scripted")
     s += ", ground truth";
   else if (depth_noise.empty())
@@ -195,6 +205,7 @@ std::string EvaluationConfig::Command() const {
   if (preplace_refine) c << " --preplace-refine";
   if (!depth_noise.empty() && depth_noise != "kinect") c << " --depth-noise " << depth_noise;
   if (!pose_error.empty() && pose_error != "default") c << " --pose-error " << pose_error;
+  if (!catalog.empty()) c << " --catalog " << catalog;
   return c.str();
 }
 
@@ -216,6 +227,7 @@ EvaluationConfig ConfigFromJson(const nlohmann::json& j, const std::string& sour
     // "" marks them (Label says so).
     c.depth_noise = j.value("depth_noise", std::string());
     c.pose_error = j.value("pose_error", std::string());
+    c.catalog = j.value("catalog", std::string());
     if (j.contains("shard")) ParseShard(j.at("shard").get<std::string>(), &c);
   } catch (const twin::InputError&) {
     throw;
@@ -237,6 +249,7 @@ nlohmann::json ToJson(const TrialRecord& t) {
                       {"message", t.message},
                       {"plan_s", t.plan_s},
                       {"motion_s", t.motion_s},
+                      {"tracking_max_rad", t.tracking_max_rad},
                       {"pick_trajectory_solves", t.pick_trajectory_solves},
                       {"place_trajectory_solves", t.place_trajectory_solves},
                       {"trajectory_ik_s", t.trajectory_ik_s},
@@ -246,6 +259,7 @@ nlohmann::json ToJson(const TrialRecord& t) {
                       {"networks", t.networks}};
   j["stage_s"] = nlohmann::json::object();
   for (const auto& [k, v] : t.stage_s) j["stage_s"][k] = v;
+  if (t.explained) j["in_hand"] = ToJson(t.explanation);
   j["left_after"] = nlohmann::json::array();
   for (const auto& o : t.left_after) j["left_after"].push_back({{"index", o.original_index}, {"X_WO", PoseJson(o.X_WO)}});
   return j;
@@ -264,6 +278,7 @@ TrialRecord TrialFromJson(const nlohmann::json& j) {
   t.message = j.at("message").get<std::string>();
   t.plan_s = j.at("plan_s").get<double>();
   t.motion_s = j.at("motion_s").get<double>();
+  t.tracking_max_rad = j.value("tracking_max_rad", -1.0);  // absent before issue 11
   t.pick_trajectory_solves = j.at("pick_trajectory_solves").get<int>();
   t.place_trajectory_solves = j.at("place_trajectory_solves").get<int>();
   t.trajectory_ik_s = j.at("trajectory_ik_s").get<double>();
@@ -272,6 +287,10 @@ TrialRecord TrialFromJson(const nlohmann::json& j) {
   t.run_dir = j.value("run_dir", "");
   t.networks = j.value("networks", "");
   for (const auto& [k, v] : j.at("stage_s").items()) t.stage_s.emplace_back(k, v.get<double>());
+  if (j.contains("in_hand")) {
+    t.explained = true;
+    t.explanation = DropExplanationFromJson(j.at("in_hand"));
+  }
   for (const auto& o : j.at("left_after")) t.left_after.push_back({o.at("index").get<int>(), PoseFromJson(o.at("X_WO"))});
   return t;
 }
@@ -288,8 +307,13 @@ double Quantile(std::vector<double> v, double q) {
 EvaluationSummary Summarise(const std::vector<TrialRecord>& trials) {
   EvaluationSummary s;
   std::map<int, int> scene_objects;  // scene index -> objects as generated
-  std::vector<double> times;
+  std::vector<double> times, tracking;
+  const double tracking_limit_rad = twin::JudgeOptions{}.max_tracking_error_rad;
   for (const auto& t : trials) {
+    if (t.tracking_max_rad >= 0.0) {
+      tracking.push_back(t.tracking_max_rad);
+      s.tracking_over_limit += t.tracking_max_rad > tracking_limit_rad;
+    }
     scene_objects[t.scene_index] = t.scene_objects;
     s.successes += t.outcome == "success";
     ++s.outcomes[t.outcome];
@@ -311,6 +335,10 @@ EvaluationSummary Summarise(const std::vector<TrialRecord>& trials) {
   if (s.objects > 0) s.clear_ratio = static_cast<double>(s.successes) / s.objects;
   s.time_median_s = Quantile(times, 0.5);
   s.time_p95_s = Quantile(times, 0.95);
+  s.tracking_trials = static_cast<int>(tracking.size());
+  s.tracking_median_rad = Quantile(tracking, 0.5);
+  s.tracking_p95_rad = Quantile(tracking, 0.95);
+  s.tracking_max_rad = tracking.empty() ? 0.0 : *std::max_element(tracking.begin(), tracking.end());
   return s;
 }
 
@@ -338,7 +366,12 @@ nlohmann::json ToJson(const EvaluationSummary& s) {
           {"pick_trajectory_solves_mean", s.pick_solves_mean},
           {"place_trajectory_solves_mean", s.place_solves_mean},
           {"trajectory_ik_mean_s", s.trajectory_ik_mean_s},
-          {"outcomes", s.outcomes}};
+          {"outcomes", s.outcomes},
+          {"tracking", {{"trials", s.tracking_trials},
+                        {"median_rad", s.tracking_median_rad},
+                        {"p95_rad", s.tracking_p95_rad},
+                        {"max_rad", s.tracking_max_rad},
+                        {"over_limit", s.tracking_over_limit}}}};
 }
 
 std::string SummaryTableHeader() {
@@ -384,6 +417,26 @@ std::string SummaryMarkdown(const EvaluationConfig& config, const std::vector<Tr
     if (it == s.outcomes.end()) continue;
     md << "| " << k << " | " << it->second << " | " << Percent(static_cast<double>(it->second) / s.trials) << " % |\n";
   }
+  // Drops and tips explained: counts per (class, in-hand mode, cause), then every case.
+  std::map<std::string, int> explained;
+  for (const auto& t : trials)
+    if (t.explained) ++explained[t.outcome + " | " + t.explanation.motion.mode + " | " + t.explanation.cause];
+  if (!explained.empty()) {
+    md << "\n| failure | in the hand | cause | trials |\n|---|---|---|---|\n";
+    for (const auto& [k, n] : explained) md << "| " << k << " | " << n << " |\n";
+    md << "\n| scene | trial | target | failure | what happened |\n|---|---|---|---|---|\n";
+    for (const auto& t : trials)
+      if (t.explained)
+        md << "| " << t.scene_index << " | " << t.trial << " | " << t.target << " | " << t.outcome << " | "
+           << t.explanation.line << " |\n";
+  }
+  // Joint tracking of the executed plans.
+  if (s.tracking_trials > 0)
+    md << "\nJoint tracking of the " << s.tracking_trials << " executed plans (per plan: the largest joint error "
+       << "against the plan): median " << std::fixed << std::setprecision(2) << s.tracking_median_rad * 1000.0
+       << " mrad, p95 " << s.tracking_p95_rad * 1000.0 << " mrad, max " << s.tracking_max_rad * 1000.0 << " mrad; "
+       << s.tracking_over_limit << " above the " << twin::JudgeOptions{}.max_tracking_error_rad * 1000.0
+       << " mrad limit.\n";
   // Planning time per stage.
   std::map<std::string, std::vector<double>> stages;
   for (const auto& t : trials)
@@ -450,7 +503,8 @@ std::vector<TrialRecord> RunEvaluation(const EvaluationConfig& config, std::ostr
   std::vector<int> mine;
   for (int k = 0; k < config.scenes; ++k)
     if (config.OwnsScene(k)) mine.push_back(k);
-  const auto catalog = twin::LoadObjectCatalog(twin::AssetsDir() + "/objects/catalog.json");
+  const auto catalog =
+      twin::LoadObjectCatalog(config.catalog.empty() ? twin::AssetsDir() + "/objects/catalog.json" : config.catalog);
   twin::SceneOptions scene_options;
   scene_options.object_set = "eval";
   scene_options.min_objects = config.min_objects;

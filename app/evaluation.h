@@ -36,6 +36,9 @@ struct EvaluationConfig {
   // ignores them): the depth-camera noise model and the pose estimator's error.
   std::string depth_noise = "kinect";   // none, kinect, d435
   std::string pose_error = "default";   // none, default (3 mm, 3 deg, 1 deg) or MM,DEG,DEG
+  // The objects the scenes are made of: "" = the shipped catalog; else an object catalog file
+  // (docs/objects_and_scenes.md), its "eval" list (e.g. assets/objects/ycb_shared.json).
+  std::string catalog;
 
   void Validate() const;          // throws twin::InputError naming the flag and the allowed range
   bool OwnsScene(int k) const { return k % shard_count == shard_index; }
@@ -72,6 +75,10 @@ struct EvaluationSummary {
   double place_solves_mean = 0.0;
   double trajectory_ik_mean_s = 0.0;
   std::map<std::string, int> outcomes;  // class -> trials
+  // Joint tracking of the executed plans (per trial: max joint error against the plan) [rad].
+  int tracking_trials = 0;
+  double tracking_median_rad = 0.0, tracking_p95_rad = 0.0, tracking_max_rad = 0.0;
+  int tracking_over_limit = 0;          // trials above twin::JudgeOptions::max_tracking_error_rad
 };
 EvaluationSummary Summarise(const std::vector<TrialRecord>& trials);
 nlohmann::json ToJson(const EvaluationSummary& s);

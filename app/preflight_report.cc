@@ -172,6 +172,11 @@ std::string Media(const ValidationReport& rep) {
     s += "<p>Judge: " + std::string(rep.verdict.success ? "success" : "failed") + " &mdash; " +
          HtmlEscape(rep.verdict.reason) + "; tilt " + Fmt(rep.verdict.tilt_deg) + " deg, place error " +
          Fmt(rep.verdict.place_error_m * 1000.0) + " mm.</p>";
+    if (rep.verdict.tracking.measured)
+      s += "<p id=\"tracking\">Joint tracking against the plan: max " + Fmt(rep.verdict.tracking.max_rad * 1000.0) +
+           " mrad (joint " + std::to_string(rep.verdict.tracking.worst_joint) + ", t = " +
+           Fmt(rep.verdict.tracking.t_at_max_s) + " s), median " + Fmt(rep.verdict.tracking.median_rad * 1000.0) +
+           " mrad, p95 " + Fmt(rep.verdict.tracking.p95_rad * 1000.0) + " mrad (limit 5 mrad).</p>";
   } else {
     s += "<p>Not run.</p>";
   }

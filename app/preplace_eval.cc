@@ -1,5 +1,6 @@
 #include "app/preplace_eval.h"
 
+#include <algorithm>
 #include <chrono>
 #include <limits>
 
@@ -61,6 +62,14 @@ void Append(const twin::ExecutionResult& part, double t_offset_s, twin::Executio
     all->contacts.push_back(c);
   }
   all->joint_limit_violations += part.joint_limit_violations;
+  // Tracking: both parts' steps; the peak where the larger one was.
+  const auto peak = [](const std::vector<double>& e) { return e.empty() ? -1.0 : *std::max_element(e.begin(), e.end()); };
+  if (peak(part.tracking_error_rad) > peak(all->tracking_error_rad)) {
+    all->tracking_worst_joint = part.tracking_worst_joint;
+    all->tracking_t_at_max_s = part.tracking_t_at_max_s + t_offset_s;
+    all->tracking_ref_speed_at_max_rad_s = part.tracking_ref_speed_at_max_rad_s;
+  }
+  all->tracking_error_rad.insert(all->tracking_error_rad.end(), part.tracking_error_rad.begin(), part.tracking_error_rad.end());
   all->contact_buffer_overflows += part.contact_buffer_overflows;
   all->constraint_buffer_overflows += part.constraint_buffer_overflows;
   all->diverged = all->diverged || part.diverged;

@@ -16,6 +16,7 @@
 #include "twin/plan_validation.h"
 #include "twin/run_dir.h"
 #include "twin/atomic_file.h"
+#include "twin/given_scene_settle.h"
 #include "twin/trajectory_log_io.h"
 
 namespace twinpick::app {
@@ -57,8 +58,8 @@ std::string DefaultRecordingsDir() {
 }
 
 twin::Scene ResolvePlanScene(const twin::TrajectoryLog& plan, const std::string& scene_flag) {
-  if (!scene_flag.empty()) return twin::LoadSceneJson(scene_flag);
-  if (!plan.meta.scene_file.empty()) return twin::LoadSceneJson(plan.meta.scene_file);
+  if (!scene_flag.empty()) return twin::LoadSettledSceneJson(scene_flag, twin::MjcfDir());
+  if (!plan.meta.scene_file.empty()) return twin::LoadSettledSceneJson(plan.meta.scene_file, twin::MjcfDir());
   const auto catalog = twin::LoadObjectCatalog(twin::AssetsDir() + "/objects/catalog.json");
   return twin::GenerateScene(plan.meta.scenario, plan.meta.seed, catalog, twin::MjcfDir());
 }

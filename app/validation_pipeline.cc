@@ -12,6 +12,7 @@
 #include "twin/cell_model.h"
 #include "twin/data_paths.h"
 #include "twin/input_error.h"
+#include "twin/judge.h"
 #include "twin/plan_validation.h"
 
 namespace twinpick::app {
@@ -83,6 +84,42 @@ val::CheckResult SceneCheck(const PlanInput& input, const twin::Scene& scene, co
                 " plan carries no model hash: checked against this scene by geometry and physics only";
   else r.summary = "ok, model hash " + hash + " matches";
   return r;
+}
+
+// The executed joints against the plan (the judge's tracking summary): the checks above hold
+// for the planned motion, so the twin's execution must stay on it.
+val::CheckResult TrackingCheck(const twin::TrackingError& tracking) {
+  val::CheckResult c;
+  c.id = "tracking";
+  c.title = "Joint tracking in the twin";
+  c.limit_source = "twin/judge.h max_tracking_error_rad (0.005 rad; the Panda's joint controller tracks within ~1 mrad)";
+  const double limit_rad = twin::JudgeOptions{}.max_tracking_error_rad;
+  if (!tracking.measured) {
+    c.skipped = true;
+    c.summary = "not measured";
+    return c;
+  }
+  c.passed = tracking.max_rad <= limit_rad;
+  c.summary = std::string(c.passed ? "ok, " : "") + "max " + val::Num(tracking.max_rad * 1000.0) + " mrad (joint " +
+              std::to_string(tracking.worst_joint) + ", t=" + val::Num(tracking.t_at_max_s) + " s), median " +
+              val::Num(tracking.median_rad * 1000.0) + " mrad, p95 " + val::Num(tracking.p95_rad * 1000.0) +
+              " mrad (limit " + val::Num(limit_rad * 1000.0) + " mrad)";
+  if (!c.passed) {
+    val::Violation v;
+    v.where = "panda_joint" + std::to_string(tracking.worst_joint);
+    v.t_start_s = v.t_end_s = v.t_peak_s = tracking.t_at_max_s;
+    v.value = tracking.max_rad;
+    v.limit = limit_rad;
+    v.excess = tracking.max_rad - limit_rad;
+    v.unit = "rad";
+    v.message = "executed joint " + std::to_string(tracking.worst_joint) + " is " + val::Num(tracking.max_rad) +
+                " rad from the plan at t=" + val::Num(tracking.t_at_max_s) + " s" +
+                (tracking.ref_speed_at_max_rad_s < 0.01 ? ", while the plan held the arm still: a contact pushed it"
+                                                        : ", while moving");
+    c.violations.push_back(v);
+    c.violation_count = 1;
+  }
+  return c;
 }
 
 }  // namespace
@@ -226,6 +263,7 @@ ValidationReport RunValidation(const PlanInput& input, const twin::Scene& scene,
     phys.summary = std::string(rep.verdict.success ? "ok, " : "failed: ") + rep.verdict.reason + " (tilt " +
                    val::Num(rep.verdict.tilt_deg) + " deg, place error " + val::Num(rep.verdict.place_error_m) + " m)";
     rep.checks.push_back(phys);
+    rep.checks.push_back(TrackingCheck(rep.verdict.tracking));
     rep.timings_s["physics"] = Since(t0);
   }
 

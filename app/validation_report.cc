@@ -74,6 +74,12 @@ nlohmann::json ValidationReportToJson(const ValidationReport& report) {
                     {"place_error_m", Number(report.verdict.place_error_m)},
                     {"findings", report.verdict.findings},
                     {"run_dir", report.run_dir}};
+  if (report.physics_ran && report.verdict.tracking.measured)
+    j["physics"]["tracking"] = {{"max_rad", Number(report.verdict.tracking.max_rad)},
+                                {"median_rad", Number(report.verdict.tracking.median_rad)},
+                                {"p95_rad", Number(report.verdict.tracking.p95_rad)},
+                                {"worst_joint", report.verdict.tracking.worst_joint},
+                                {"t_at_max_s", Number(report.verdict.tracking.t_at_max_s)}};
   nlohmann::json t = nlohmann::json::object();
   for (const auto& [k, v] : report.timings_s) t[k] = Number(v);
   j["timings_s"] = t;

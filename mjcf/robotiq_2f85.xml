@@ -30,10 +30,16 @@
         <joint solreflimit="0.004 1"/>
       </default>
       <default class="gripper_pad">
-        <!-- Pads: one capsule per finger (no box-box contact), 14 mm thick, 44 mm long;
-             stiff contact, friction 0.9, torsional friction for condim 4, priority over objects. -->
-        <geom size="0.007" condim="4" friction="0.9 0.01 0.0001" priority="1"
-              solref="0.004 1" solimp="0.95 0.99 0.001 0.5 2" rgba="0.35 0.35 0.38 1"/>
+        <!-- Pads: one capsule per finger (no box-box contact), 14 mm thick, 44 mm long; priority over
+             objects, friction 0.9 (rubber). The real pad is a ~2 x 4 cm rubber patch (issue 11,
+             docs/cell_model.md "Pad contact patch"): condim 6 with the patch's torsional friction
+             mu * r_mean = 0.9 * 11.9 mm = 0.0107 m (r_mean: mean distance from the centre of a uniformly
+             pressed 2 x 4 cm rectangle) and rolling friction 0.01 m (the patch's half width: the moment
+             it resists about an in-plane axis per newton), and a stiff impedance (solimp 0.99-0.999)
+             so a torque below that capacity does not creep (1 kg 5 cm off its centre of mass:
+             6.8 deg -> 1.1 deg over a 4.5 s hold). -->
+        <geom size="0.007" condim="6" friction="0.9 0.0107 0.01" priority="1"
+              solref="0.004 1" solimp="0.99 0.999 0.001 0.5 2" rgba="0.35 0.35 0.38 1"/>
       </default>
     </default>
   </default>

@@ -8,6 +8,7 @@
 #include "twin/gravity_compensation.h"
 #include "twin/gripper_state.h"
 #include "twin/input_error.h"
+#include "twin/trajectory_reference.h"
 
 namespace twinpick::twin {
 namespace {
@@ -84,6 +85,26 @@ TrajectoryPoint SampleTrajectory(const JointTrajectory& plan, double t_s) {
   return out;
 }
 
+TrackingError SummariseTracking(const ExecutionResult& execution) {
+  TrackingError out;
+  if (execution.tracking_error_rad.empty()) return out;
+  std::vector<double> e = execution.tracking_error_rad;
+  std::sort(e.begin(), e.end());
+  // Nearest-rank quantiles.
+  const auto quantile = [&e](double q) {
+    const size_t k = static_cast<size_t>(std::ceil(q * static_cast<double>(e.size())));
+    return e[std::min(e.size() - 1, k == 0 ? 0 : k - 1)];
+  };
+  out.measured = true;
+  out.max_rad = e.back();
+  out.median_rad = quantile(0.5);
+  out.p95_rad = quantile(0.95);
+  out.worst_joint = execution.tracking_worst_joint;
+  out.t_at_max_s = execution.tracking_t_at_max_s;
+  out.ref_speed_at_max_rad_s = execution.tracking_ref_speed_at_max_rad_s;
+  return out;
+}
+
 std::vector<std::string> TouchingBodyPairs(const mjModel& m, const mjData& d) {
   // Name of the body owning a geom; static world geoms are "world".
   const auto body_name = [&m](int geom) {
@@ -121,15 +142,41 @@ ExecutionResult ExecuteTrajectory(const mjModel& m, mjData& d, const CellIndex& 
   double next_frame_t = d.time;
   std::set<std::string> touching;
   std::array<bool, 7> outside{};
+  const TrajectoryReference reference(plan);
+  std::vector<mjtNum> scratch;
+  double tracking_max = -1.0;
 
   while (d.time < t_end - 0.5 * m.opt.timestep) {
     const auto t0 = Clock::now();
-    // Position-dependent stage, then control + gravity feed-forward, then integrate.
+    // Position and velocity stages, then PD targets + feed-forward, then integrate.
     mj_step1(&m, &d);
-    const TrajectoryPoint target = SampleTrajectory(plan, d.time);
-    for (int j = 0; j < 7; ++j) d.ctrl[idx.arm_actuator[j]] = target.q_rad[j];
+    const ReferenceState target = reference.At(d.time);
     d.ctrl[idx.gripper_actuator] = target.gripper;
-    ApplyArmGravityCompensation(m, d, idx);
+    if (options.feed_forward) {
+      // Servo input kp (q_ref + kv/kp qd_ref - q) - kv qd = kp (q_ref - q) + kv (qd_ref - qd), within
+      // the actuator's torque limit; the inverse dynamics through qfrc_applied.
+      for (int j = 0; j < 7; ++j) d.ctrl[idx.arm_actuator[j]] = target.q_rad[j] + ServoLagS(m, idx, j) * target.qd_rad_s[j];
+      ApplyArmFeedForward(m, d, idx, target, &scratch);
+    } else {
+      for (int j = 0; j < 7; ++j) d.ctrl[idx.arm_actuator[j]] = target.q_rad[j];
+      ApplyArmGravityCompensation(m, d, idx);
+    }
+    // Tracking: the state this step starts from against the plan at this time.
+    double step_error = 0.0;
+    int step_joint = 0;
+    for (int j = 0; j < 7; ++j) {
+      const double e = std::abs(d.qpos[idx.arm_qpos[j]] - target.q_rad[j]);
+      if (e > step_error) step_error = e, step_joint = j + 1;
+    }
+    result.tracking_error_rad.push_back(step_error);
+    if (step_error > tracking_max) {
+      tracking_max = step_error;
+      result.tracking_worst_joint = step_joint;
+      result.tracking_t_at_max_s = d.time;
+      double speed2 = 0.0;
+      for (int j = 0; j < 7; ++j) speed2 += target.qd_rad_s[j] * target.qd_rad_s[j];
+      result.tracking_ref_speed_at_max_rad_s = std::sqrt(speed2);
+    }
 
     // Log and observe the state the step starts from.
     if (d.time >= next_log_t - 1e-9) {

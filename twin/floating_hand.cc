@@ -14,7 +14,7 @@ constexpr double kApproachSpeed_mps = 0.2;
 constexpr double kLiftSpeed_mps = 0.2;
 constexpr double kHoldAfterLift_s = 0.4;
 constexpr double kCloseMax_s = 1.0;
-constexpr double kTouchTolerance_m = 0.0005;  // contacts deeper than this count as touching
+constexpr double kTouchTolerance_m = 0.0002;  // contacts deeper than this count as touching (the stiff pads: ~0.3 mm)
 
 // Whether `body` touches the left and the right finger (dist <= 0).
 void FingerContacts(const FloatingHandModel& hand, const mjData& d, int body, bool* left, bool* right) {

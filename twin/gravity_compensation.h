@@ -1,10 +1,12 @@
 #pragma once
-// Gravity feed-forward for the arm (MuJoCo 2.2.2 has no gravcomp attribute).
+// Gravity and inverse-dynamics feed-forward for the arm (MuJoCo 2.2.2 has no gravcomp attribute).
 #include <array>
+#include <vector>
 
 #include <mujoco/mujoco.h>
 
 #include "twin/cell_model.h"
+#include "twin/trajectory_reference.h"
 
 namespace twinpick::twin {
 
@@ -15,5 +17,17 @@ std::array<double, 7> ArmGravityTorques(const mjModel& m, mjData& d, const CellI
 
 // Write ArmGravityTorques into d.qfrc_applied at the arm's dofs (other dofs untouched).
 void ApplyArmGravityCompensation(const mjModel& m, mjData& d, const CellIndex& idx);
+
+// The arm servo j's lag kv / kp [s]: a position target shifted by lag * qd_ref turns the servo's
+// kp (ctrl - q) - kv qd into kp (q_ref - q) + kv (qd_ref - qd) (velocity feed-forward inside the
+// actuator, so its torque limit still holds).
+double ServoLagS(const mjModel& m, const CellIndex& idx, int j);
+
+// Inverse dynamics along a reference, written to d.qfrc_applied at the arm's dofs:
+// tau_ff = (M(q) qdd_ref)_arm + qfrc_bias_arm (gravity, Coriolis) + joint damping * qd_ref, so
+// the PD servo only corrects what the model does not predict (the payload, contacts). Needs
+// mj_step1's position and velocity stages (qM, qfrc_bias) current. scratch: reused buffer (2 nv).
+void ApplyArmFeedForward(const mjModel& m, mjData& d, const CellIndex& idx, const ReferenceState& ref,
+                         std::vector<mjtNum>* scratch);
 
 }  // namespace twinpick::twin

@@ -43,6 +43,8 @@ void JudgeOptions::Validate() const {
   if (!(max_place_error_m > 0.0 && max_place_error_m < 1.0)) throw InputError("judge options", "max_place_error_m", "must be in (0, 1) m");
   if (!(drop_slip_m > 0.0 && drop_slip_m < 1.0)) throw InputError("judge options", "drop_slip_m", "must be in (0, 1) m");
   if (!(lift_detect_m > 0.0 && lift_detect_m < 1.0)) throw InputError("judge options", "lift_detect_m", "must be in (0, 1) m");
+  if (!(max_tracking_error_rad > 0.0 && max_tracking_error_rad < 1.0))
+    throw InputError("judge options", "max_tracking_error_rad", "must be in (0, 1) rad");
 }
 
 double TiltDeg(const mjData& d, int body, const Eigen::Vector3d& upright_axis_O) {
@@ -116,6 +118,16 @@ Verdict JudgeOutcome(const mjModel& m, const mjData& d, const CellIndex& idx, co
     v.findings.push_back(f.str());
   }
   v.joint_limit_violations = execution.joint_limit_violations;
+  // Joint tracking: the twin ran the plan it was given only if it followed it closely.
+  v.tracking = SummariseTracking(execution);
+  if (v.tracking.measured && v.tracking.max_rad > options.max_tracking_error_rad) {
+    std::ostringstream f;
+    f << "joint tracking error " << v.tracking.max_rad << " rad at joint " << v.tracking.worst_joint << ", t="
+      << v.tracking.t_at_max_s << " s (limit " << options.max_tracking_error_rad << " rad): the execution left the plan"
+      << (v.tracking.ref_speed_at_max_rad_s < 0.01 ? " while the plan held the arm still (a contact pushed it)"
+                                                    : " while moving");
+    v.findings.push_back(f.str());
+  }
   v.contact_buffer_overflows = execution.contact_buffer_overflows;
   v.constraint_buffer_overflows = execution.constraint_buffer_overflows;
 

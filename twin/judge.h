@@ -14,6 +14,7 @@ struct JudgeOptions {
   double max_place_error_m = 0.05;    // horizontal distance of the object origin to the target
   double drop_slip_m = 0.03;          // object moved this far in the hand frame while held = dropped
   double lift_detect_m = 0.02;        // object counts as lifted once this far above its start
+  double max_tracking_error_rad = 0.005;  // executed joints this far from the plan: a finding
   void Validate() const;              // throws InputError("judge options", field, ...)
 };
 

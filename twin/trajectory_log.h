@@ -56,6 +56,18 @@ struct LogMetadata {
   std::map<std::string, double> timings_s;  // named stage timings
 };
 
+// How closely the executed arm joints followed the plan (the executor's record, the judge's
+// summary): per physics step e = max_j |q_j - q_plan,j(t)|, over the whole execution.
+struct TrackingError {
+  bool measured = false;      // false in logs written before issue 11
+  double max_rad = 0.0;
+  double median_rad = 0.0;
+  double p95_rad = 0.0;
+  int worst_joint = 0;        // 1..7, the joint at the maximum
+  double t_at_max_s = 0.0;    // plan time of the maximum
+  double ref_speed_at_max_rad_s = 0.0;  // |qd_ref| there: ~0 = the plan held the arm still (a contact pushed it)
+};
+
 // The judge's verdict (twin/judge.h fills it).
 struct Verdict {
   bool evaluated = false;        // false for a plan that has not been executed
@@ -70,6 +82,7 @@ struct Verdict {
   int joint_limit_violations = 0;
   int contact_buffer_overflows = 0;     // mjWARN_CONTACTFULL count
   int constraint_buffer_overflows = 0;  // mjWARN_CNSTRFULL count
+  TrackingError tracking;               // joint tracking against the plan
   std::vector<std::string> findings;    // every problem found, human-readable
 };
 

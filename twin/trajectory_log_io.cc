@@ -112,8 +112,17 @@ json ContactsToJson(const std::vector<ContactEvent>& contacts, const JsonWriter&
   return out;
 }
 
+json TrackingToJson(const TrackingError& t, const JsonWriter& w) {
+  return json{{"max_rad", w.Num(t.max_rad, "verdict.tracking", "max_rad")},
+              {"median_rad", w.Num(t.median_rad, "verdict.tracking", "median_rad")},
+              {"p95_rad", w.Num(t.p95_rad, "verdict.tracking", "p95_rad")},
+              {"worst_joint", t.worst_joint},
+              {"t_at_max_s", w.Num(t.t_at_max_s, "verdict.tracking", "t_at_max_s")},
+              {"ref_speed_at_max_rad_s", w.Num(t.ref_speed_at_max_rad_s, "verdict.tracking", "ref_speed_at_max_rad_s")}};
+}
+
 json VerdictToJson(const Verdict& v, const JsonWriter& w) {
-  return json{{"evaluated", v.evaluated},
+  json out{{"evaluated", v.evaluated},
               {"success", v.success},
               {"reason", v.reason},
               {"tilt_deg", w.Num(v.tilt_deg, "verdict", "tilt_deg")},
@@ -126,6 +135,9 @@ json VerdictToJson(const Verdict& v, const JsonWriter& w) {
               {"contact_buffer_overflows", v.contact_buffer_overflows},
               {"constraint_buffer_overflows", v.constraint_buffer_overflows},
               {"findings", v.findings}};
+  // Joint tracking (issue 11): only when the execution measured it.
+  if (v.tracking.measured) out["tracking"] = TrackingToJson(v.tracking, w);
+  return out;
 }
 
 json ToJson(const TrajectoryLog& log, const std::string& source) {
@@ -354,7 +366,7 @@ Verdict VerdictFromJson(const json& v, const JsonReader& r) {
   r.RequireObject(v, p);
   r.OnlyKeys(v, {"evaluated", "success", "reason", "tilt_deg", "place_error_m", "on_rack", "touching_gripper",
                  "dropped", "arm_contacts", "joint_limit_violations", "contact_buffer_overflows",
-                 "constraint_buffer_overflows", "findings"}, p);
+                 "constraint_buffer_overflows", "findings", "tracking"}, p);
   Verdict out;
   out.evaluated = r.Bool(r.Req(v, "evaluated", p), "verdict.evaluated");
   out.success = r.Bool(r.Req(v, "success", p), "verdict.success");
@@ -373,6 +385,20 @@ Verdict VerdictFromJson(const json& v, const JsonReader& r) {
   const json& findings = r.Array(r.Req(v, "findings", p), "verdict.findings");
   for (std::size_t i = 0; i < findings.size(); ++i)
     out.findings.push_back(r.String(findings[i], "verdict.findings[" + std::to_string(i) + "]"));
+  // Optional (logs before issue 11 have none).
+  if (v.contains("tracking")) {
+    const json& t = v["tracking"];
+    const std::string tp = "verdict.tracking";
+    r.RequireObject(t, tp);
+    r.OnlyKeys(t, {"max_rad", "median_rad", "p95_rad", "worst_joint", "t_at_max_s", "ref_speed_at_max_rad_s"}, tp);
+    out.tracking.measured = true;
+    out.tracking.max_rad = r.Double(r.Req(t, "max_rad", tp), tp + ".max_rad");
+    out.tracking.median_rad = r.Double(r.Req(t, "median_rad", tp), tp + ".median_rad");
+    out.tracking.p95_rad = r.Double(r.Req(t, "p95_rad", tp), tp + ".p95_rad");
+    out.tracking.worst_joint = r.Int(r.Req(t, "worst_joint", tp), tp + ".worst_joint", 1);
+    out.tracking.t_at_max_s = r.Double(r.Req(t, "t_at_max_s", tp), tp + ".t_at_max_s");
+    out.tracking.ref_speed_at_max_rad_s = r.Double(r.Req(t, "ref_speed_at_max_rad_s", tp), tp + ".ref_speed_at_max_rad_s");
+  }
   return out;
 }
 

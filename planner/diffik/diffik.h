@@ -107,5 +107,12 @@ PickPlaceConfigurations SolvePickPlace(const kinematics::ArmKinematics& kin,
                                        const kinematics::CollisionModel* collision,
                                        const PickPlaceSpec& spec, const Vector7d& q_seed_rad,
                                        const DiffIkOptions& options, int max_iterations = 300);
+// The same with a seed per configuration (pick, pick approach, pick entry, place, place approach,
+// place entry), e.g. the pick group at the grasp's own IK solution and the place group at an IK
+// of the hand at the place: the escape when the ready-seeded solve is trapped by a joint limit.
+PickPlaceConfigurations SolvePickPlace(const kinematics::ArmKinematics& kin,
+                                       const kinematics::CollisionModel* collision,
+                                       const PickPlaceSpec& spec, const std::array<Vector7d, 6>& q_seed_rad,
+                                       const DiffIkOptions& options, int max_iterations = 300);
 
 }  // namespace twinpick::planner::diffik

@@ -11,13 +11,27 @@
 
 namespace twinpick::planner::diffik {
 
+namespace {
+std::array<Vector7d, 6> SameSeed(const Vector7d& q_seed_rad) {
+  std::array<Vector7d, 6> seeds;
+  seeds.fill(q_seed_rad);
+  return seeds;
+}
+}  // namespace
+
 PickPlaceProblem::PickPlaceProblem(const kinematics::ArmKinematics& kin, const kinematics::CollisionModel* collision,
                                    const PickPlaceSpec& spec, const Vector7d& q_seed_rad, const DiffIkOptions& options)
+    : PickPlaceProblem(kin, collision, spec, SameSeed(q_seed_rad), options) {}
+
+PickPlaceProblem::PickPlaceProblem(const kinematics::ArmKinematics& kin, const kinematics::CollisionModel* collision,
+                                   const PickPlaceSpec& spec, const std::array<Vector7d, 6>& q_seed_rad,
+                                   const DiffIkOptions& options)
     : kin_(kin), collision_(collision), spec_(spec), options_(options), q_posture_rad_(q_seed_rad), offsets_(spec) {
   ValidatePickPlaceInputs(options, spec, true);
-  if (!q_seed_rad.allFinite()) throw twin::InputError("SolvePickPlace", "q_seed_rad", "must be finite");
-  q_rad_.fill(q_seed_rad);
-  X_WO_beta_ = kin.TcpPose(q_seed_rad) * spec.X_WH_pick.inverse() * spec.X_WO_pick;
+  for (const auto& q : q_seed_rad)
+    if (!q.allFinite()) throw twin::InputError("SolvePickPlace", "q_seed_rad", "must be finite");
+  q_rad_ = q_seed_rad;
+  X_WO_beta_ = kin.TcpPose(q_seed_rad[3]) * spec.X_WH_pick.inverse() * spec.X_WO_pick;
 }
 
 Eigen::Isometry3d PickPlaceProblem::X_OH_pick() const { return spec_.X_WO_pick.inverse() * HandPose(0); }
@@ -57,7 +71,7 @@ qp::QpStatus PickPlaceProblem::Solve(bool projection) {
   if (!projection)
     AddLeastSquares(t.jacobian, options_.task_gain * t.error, FrameTaskScales(pick_task, options_), 0, &p.H, &p.g);
   for (int k = 0; k < 6; ++k) {
-    AddPostureAndDamping(q_rad_[k], projection ? q_rad_[k] : q_posture_rad_, options_, 7 * k, &p.H, &p.g);
+    AddPostureAndDamping(q_rad_[k], projection ? q_rad_[k] : q_posture_rad_[k], options_, 7 * k, &p.H, &p.g);
     Vector7d lb, ub;
     JointStepBounds(kin_, q_rad_[k], options_.max_joint_step_rad, &lb, &ub);
     p.lb.segment<7>(7 * k) = lb;
@@ -95,6 +109,13 @@ PickPlaceConfigurations SolvePickPlace(const kinematics::ArmKinematics& kin,
                                        const kinematics::CollisionModel* collision,
                                        const PickPlaceSpec& spec, const Vector7d& q_seed_rad,
                                        const DiffIkOptions& options, int max_iterations) {
+  return SolvePickPlace(kin, collision, spec, SameSeed(q_seed_rad), options, max_iterations);
+}
+
+PickPlaceConfigurations SolvePickPlace(const kinematics::ArmKinematics& kin,
+                                       const kinematics::CollisionModel* collision,
+                                       const PickPlaceSpec& spec, const std::array<Vector7d, 6>& q_seed_rad,
+                                       const DiffIkOptions& options, int max_iterations) {
   constexpr double kPositionTolM = 1e-4, kRotationTolRad = 1e-3;
   if (max_iterations < 1) throw twin::InputError("SolvePickPlace", "max_iterations", "must be >= 1");
   PickPlaceProblem problem(kin, collision, spec, q_seed_rad, options);
@@ -119,8 +140,41 @@ PickPlaceConfigurations SolvePickPlace(const kinematics::ArmKinematics& kin,
       best = merit(e);
       best_iteration = out.iterations;
     } else if (out.iterations - best_iteration >= kStallWindow) {
-      out.message = "stalled at iteration " + std::to_string(out.iterations + 1) + " (position error " +
-                    std::to_string(e.max_position_m * 1000.0) + " mm): a joint or collision limit blocks it";
+      // Name the configuration that is furthest off (the one a limit holds).
+      static const char* kNames[6] = {"pick", "pick approach", "pick entry", "place", "place approach", "place entry"};
+      int worst = 0;
+      for (int k = 1; k < 6; ++k)
+        if (e.position_m[k] > e.position_m[worst]) worst = k;
+      // Joints at a limit (within 0.02 rad), per configuration.
+      std::string at_limit;
+      for (int k = 0; k < 6; ++k) {
+        const Vector7d& q = problem.q_rad()[k];
+        std::string joints;
+        for (int j = 0; j < 7; ++j)
+          if (q[j] - kin.q_min_rad()[j] < 0.02 || kin.q_max_rad()[j] - q[j] < 0.02)
+            joints += (joints.empty() ? "" : ",") + std::to_string(j + 1);
+        if (!joints.empty()) at_limit += std::string(at_limit.empty() ? "" : ", ") + kNames[k] + " joint " + joints;
+      }
+      // The nearest obstacles of every configuration (what a collision limit is made of).
+      std::string nearest;
+      if (collision != nullptr) {
+        for (int k = 0; k < 6; ++k) {
+          kinematics::ArmKinematics::Frames frames;
+          kin.ComputeFrames(problem.q_rad()[k], &frames);
+          const auto pairs = collision->ClosePairs(frames, options.collision_activation_m);
+          const auto closest = std::min_element(pairs.begin(), pairs.end(), [](const auto& a, const auto& b) {
+            return a.distance_m < b.distance_m;
+          });
+          if (closest == pairs.end()) continue;
+          nearest += std::string(nearest.empty() ? "; nearest: " : ", ") + kNames[k] + " link " +
+                     std::to_string(kin.proxies()[closest->proxy].link) + " - " + collision->shape_name(closest->shape) +
+                     " " + std::to_string(closest->distance_m * 1000.0).substr(0, 5) + " mm";
+        }
+      }
+      out.message = "stalled at iteration " + std::to_string(out.iterations + 1) + " (" + kNames[worst] +
+                    " configuration " + std::to_string(e.position_m[worst] * 1000.0) + " mm off; " +
+                    (at_limit.empty() ? std::string("no joint at its limit") : "at a joint limit: " + at_limit) +
+                    nearest + ")";
       ++out.iterations;
       break;
     }

@@ -27,6 +27,10 @@ class PickPlaceProblem {
   // Throws twin::InputError on invalid options or spec.
   PickPlaceProblem(const kinematics::ArmKinematics& kin, const kinematics::CollisionModel* collision,
                    const PickPlaceSpec& spec, const Vector7d& q_seed_rad, const DiffIkOptions& options);
+  // Each configuration starts at (and its posture term pulls toward) its own seed; the object's
+  // place pose starts where the hand at q_seed_rad[3] would carry it.
+  PickPlaceProblem(const kinematics::ArmKinematics& kin, const kinematics::CollisionModel* collision,
+                   const PickPlaceSpec& spec, const std::array<Vector7d, 6>& q_seed_rad, const DiffIkOptions& options);
 
   // One coupled QP step plus a projection QP onto the couplings (damping only, equalities at
   // full correction); the state advances only when the status is kOptimal.
@@ -57,7 +61,7 @@ class PickPlaceProblem {
   const kinematics::CollisionModel* collision_;
   PickPlaceSpec spec_;
   DiffIkOptions options_;
-  Vector7d q_posture_rad_;
+  std::array<Vector7d, 6> q_posture_rad_;  // per configuration: its seed
   std::array<Vector7d, 6> q_rad_;
   Eigen::Isometry3d X_WO_beta_;
   PickPlaceOffsets offsets_;      // R_k (approach) and L_k (entry) of the spec

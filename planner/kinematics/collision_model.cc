@@ -106,6 +106,9 @@ bool CloudDistance(const Cloud& c, const ProxyW& p, double threshold, PrimitiveD
   return best->distance_m < threshold;
 }
 
+// Radius of a proxy's core (its segment) for the in-contact distance [m].
+constexpr double kCoreRadius_m = 1e-6;
+
 // FCL geometry of a proxy in its canonical frame (capsule along z, centred) and its pose.
 Eigen::Isometry3d CapsuleFrame(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
@@ -116,9 +119,14 @@ Eigen::Isometry3d CapsuleFrame(const Eigen::Vector3d& a, const Eigen::Vector3d& 
 }
 
 // Robot proxy vs an FCL shape: the separation from FCL's own GJK (tight tolerance: the witness
-// points give the normal); in contact, the signed distance from libccd's EPA.
-bool FclDistance(const fcl::CollisionGeometryd& proxy_geom, const ProxyW& p, const Shape& s, double threshold,
-                 PrimitiveDistance* out) {
+// points give the normal). In contact, the proxy's core (its segment, a capsule of radius ~0)
+// against the shape: a capsule is its segment swept by the radius, so while the segment is
+// outside the shape the signed distance is d(segment) - r, exact, with the same witness
+// direction. libccd's EPA is never called: on some penetrating convex pairs Debian's FCL aborts
+// in an assertion there (gjk_libccd-inl.h ComputeVisiblePatch, seen in the oracle's IK and PRM).
+// A core inside the shape (penetrated by more than r) reports -r along the centre offset.
+bool FclDistance(const fcl::CollisionGeometryd& proxy_geom, const fcl::CollisionGeometryd& proxy_core,
+                 const ProxyW& p, const Shape& s, double threshold, PrimitiveDistance* out) {
   const fcl::Transform3d X_WP = CapsuleFrame(p.a, p.b);
   fcl::DistanceRequestd request;
   request.enable_nearest_points = true;
@@ -127,12 +135,22 @@ bool FclDistance(const fcl::CollisionGeometryd& proxy_geom, const ProxyW& p, con
   fcl::DistanceResultd result;
   fcl::distance(&proxy_geom, X_WP, s.geom.get(), s.X_WS, request, result);
   if (result.min_distance <= 1e-7) {
-    request = fcl::DistanceRequestd();
-    request.enable_nearest_points = true;
-    request.enable_signed_distance = true;
-    request.gjk_solver_type = fcl::GST_LIBCCD;
-    result = fcl::DistanceResultd();
-    fcl::distance(&proxy_geom, X_WP, s.geom.get(), s.X_WS, request, result);
+    fcl::DistanceResultd core;
+    fcl::distance(&proxy_core, X_WP, s.geom.get(), s.X_WS, request, core);
+    if (core.min_distance > 1e-7) {
+      // The segment is outside: shift its witness point by r toward the shape.
+      const Eigen::Vector3d n = (core.nearest_points[0] - core.nearest_points[1]).normalized();
+      out->distance_m = core.min_distance - p.r;
+      out->p_other_W = core.nearest_points[1];
+      out->p_capsule_W = core.nearest_points[0] - p.r * n;
+      out->normal_W = n;
+    } else {
+      const Eigen::Vector3d c = 0.5 * (p.a + p.b) - s.X_WS.translation();
+      out->distance_m = -p.r;
+      out->p_capsule_W = out->p_other_W = 0.5 * (p.a + p.b);
+      out->normal_W = c.norm() > 1e-12 ? c.normalized() : Eigen::Vector3d::UnitZ();
+    }
+    return out->distance_m < threshold;
   }
   out->distance_m = result.min_distance;
   out->p_capsule_W = result.nearest_points[0];
@@ -154,6 +172,7 @@ bool FclDistance(const fcl::CollisionGeometryd& proxy_geom, const ProxyW& p, con
 struct CollisionModel::Impl {
   std::vector<CapsuleProxy> proxies;
   std::vector<std::shared_ptr<fcl::CollisionGeometryd>> proxy_geoms;  // per proxy, canonical frame
+  std::vector<std::shared_ptr<fcl::CollisionGeometryd>> proxy_cores;  // its segment (radius ~0)
   std::vector<Shape> shapes;
   std::vector<std::pair<int, int>> self_pairs;
 
@@ -187,7 +206,7 @@ struct CollisionModel::Impl {
         *out = CapsuleCapsuleDistance(p.a, p.b, p.r, s.a_W, s.b_W, s.radius_m);
         return out->distance_m < threshold;
       case Kind::kFcl:
-        return FclDistance(*proxy_geoms[i], p, s, threshold, out);
+        return FclDistance(*proxy_geoms[i], *proxy_cores[i], p, s, threshold, out);
       case Kind::kCloud:
         return CloudDistance(s.cloud, p, threshold, out);
     }
@@ -308,8 +327,10 @@ CollisionModel::CollisionModel(const mjModel& m, const mjData& d, const twin::Ce
     const double len = (p.b_L - p.a_L).norm();
     if (len > 1e-12) {
       impl_->proxy_geoms.push_back(std::make_shared<fcl::Capsuled>(p.radius_m, len));
+      impl_->proxy_cores.push_back(std::make_shared<fcl::Capsuled>(kCoreRadius_m, len));
     } else {
       impl_->proxy_geoms.push_back(std::make_shared<fcl::Sphered>(p.radius_m));
+      impl_->proxy_cores.push_back(std::make_shared<fcl::Sphered>(kCoreRadius_m));
     }
   }
   // Static environment: collision geoms neither on the robot nor on an "obj_<i>" body, at qpos0.

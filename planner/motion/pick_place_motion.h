@@ -55,6 +55,12 @@ struct CarriedCapsule {
   Eigen::Vector3d b_T_m = Eigen::Vector3d::Zero();
   double radius_m = 0.0;
 };
+// The capsule covering points of a carried shape (world frame) in the TCP frame of a grasp at
+// X_WH: their box grown by grow_m, one capsule along its longest side whose radius covers the
+// box's cross-section. Radius 0 for no points.
+CarriedCapsule BoundingCapsule_T(const std::vector<Eigen::Vector3d>& points_W, const Eigen::Isometry3d& X_WH,
+                                 double grow_m);
+
 struct CarriedObject {
   std::vector<CarriedCapsule> capsules_T;  // empty: nothing carried
   int ignored_shape = -1;

@@ -1,7 +1,9 @@
 #include "planner/pickplace/oracle_planner.h"
 
 #include <chrono>
+#include <array>
 #include <cmath>
+#include <limits>
 
 #include "planner/grasp/body_mesh.h"
 #include "planner/kinematics/arm_kinematics.h"
@@ -36,6 +38,60 @@ Eigen::Isometry3d UprightPlacePose(const Eigen::Isometry3d& X_WO, const Eigen::V
   return X;
 }
 
+// The escape from a trapped coupled solve (the paper's named limitation): the pick group starts
+// at the grasp's own collision-free IK solution, the place group at an IK of the hand at the place
+// for the place yaw (of `yaws` around world z) the arm reaches nearest its ready posture; the
+// coupled QP then solves from there, with the entry (and last the approach) shortened when the
+// configurations linked to the pick leave the reach (measured: at the far edge of scenario 2 the
+// entry 30 cm above the grasp is what the arm cannot reach).
+diffik::PickPlaceConfigurations SolveFromGraspSeeds(const kinematics::ArmKinematics& kin,
+                                                    const kinematics::CollisionModel& collision,
+                                                    diffik::PickPlaceSpec spec, const kinematics::Vector7d& q_pick_rad,
+                                                    const kinematics::Vector7d& q_ready_rad, int yaws,
+                                                    const OracleOptions& options) {
+  const Eigen::Isometry3d X_OH = spec.X_WO_pick.inverse() * spec.X_WH_pick;
+  const Eigen::Isometry3d X_WO_place = spec.X_WO_place;
+  double best_distance = std::numeric_limits<double>::infinity();
+  kinematics::Vector7d q_place_rad = q_ready_rad;
+  for (int k = 0; k < yaws; ++k) {
+    Eigen::Isometry3d X_WO = X_WO_place;
+    X_WO.linear() = Eigen::AngleAxisd(2.0 * M_PI * k / yaws, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+                    X_WO_place.linear();
+    const diffik::IkResult ik =
+        diffik::SolvePoseIk(kin, &collision, q_ready_rad, X_WO * X_OH, options.diffik, 1e-3, 1e-2, 100);
+    if (!ik.converged || (ik.q_rad - q_ready_rad).norm() >= best_distance) continue;
+    best_distance = (ik.q_rad - q_ready_rad).norm();
+    q_place_rad = ik.q_rad;
+    spec.X_WO_place = X_WO;
+  }
+  if (!std::isfinite(best_distance)) {
+    diffik::PickPlaceConfigurations none;
+    none.message = "no collision-free hand pose at the place for any of " + std::to_string(yaws) + " yaws";
+    return none;
+  }
+  const std::array<kinematics::Vector7d, 6> seeds = {q_pick_rad, q_pick_rad, q_pick_rad,
+                                                     q_place_rad, q_place_rad, q_place_rad};
+  // The entry (the approach raised entry_up_m) is what leaves the reach at the far edge of the
+  // table: lower it step by step (the PRM transfer starts from wherever the entry is).
+  diffik::PickPlaceConfigurations configs;
+  std::string messages;
+  const double entry_m = spec.entry_up_m, back_m = spec.approach_back_m;
+  const std::array<std::array<double, 2>, 4> ladder = {{{entry_m, back_m},
+                                                        {0.5 * entry_m, back_m},
+                                                        {0.25 * entry_m, back_m},
+                                                        {0.25 * entry_m, 0.5 * back_m}}};
+  for (const auto& [entry_up_m, approach_back_m] : ladder) {
+    spec.entry_up_m = entry_up_m;
+    spec.approach_back_m = approach_back_m;
+    configs = diffik::SolvePickPlace(kin, &collision, spec, seeds, options.diffik, options.pick_place_iterations);
+    if (configs.ok) return configs;
+    messages += (messages.empty() ? "" : "; ") + std::string("entry ") + std::to_string(entry_up_m * 100.0).substr(0, 4) +
+                " cm, approach " + std::to_string(approach_back_m * 100.0).substr(0, 4) + " cm: " + configs.message;
+  }
+  configs.message = messages;
+  return configs;
+}
+
 }  // namespace
 
 const char* ToString(PlanFailure failure) {
@@ -52,6 +108,10 @@ const char* ToString(PlanFailure failure) {
 void OracleOptions::Validate() const {
   if (max_grasps_tried < 1 || max_grasps_tried > 1000)
     throw twin::InputError("oracle options", "max_grasps_tried", "must be in [1, 1000]");
+  if (max_grasps_checked < max_grasps_tried || max_grasps_checked > 10000)
+    throw twin::InputError("oracle options", "max_grasps_checked", "must be in [max_grasps_tried, 10000]");
+  if (escape_place_yaws < 1 || escape_place_yaws > 72)
+    throw twin::InputError("oracle options", "escape_place_yaws", "must be in [1, 72]");
   if (!(min_approach_down >= -1.0 && min_approach_down <= 1.0))
     throw twin::InputError("oracle options", "min_approach_down", "must be in [-1, 1]");
   if (!(place_clearance_m >= 0.0 && place_clearance_m <= 0.05))
@@ -115,59 +175,99 @@ OracleResult PlanOracle(const mjModel& m, const mjData& d, const twin::CellIndex
   double ik_s = 0.0, motion_s = 0.0;
   PlanFailure last_failure = PlanFailure::kIk;
   std::string last_message;
-  for (const auto& candidate : candidates) {
-    if (result.grasps_tried >= options.max_grasps_tried) break;
-    ++result.grasps_tried;
-    // Cheap reachability pre-check (no collision, ~20 us): a grasp whose hand pose the arm
-    // cannot reach at all is not worth the coupled six-configuration QP.
-    t0 = Clock::now();
-    const diffik::IkResult reach = diffik::SolvePoseIk(kin, nullptr, q_ready, candidate.X_WH, options.diffik, 1e-3, 1e-2);
-    ik_s += Since(t0);
-    if (!reach.converged) {
-      last_failure = PlanFailure::kIk;
-      last_message = "grasp pose out of reach";
-      continue;
+  for (int pass = 0; pass < (options.spread_grasps ? 2 : 1) && !result.ok; ++pass) {
+    // Second pass: the sampler without its preference for top-down approaches (side and angled
+    // grasps of tall objects reach where a top-down hand cannot).
+    if (pass == 1) {
+      grasp::AntipodalOptions spread = options.grasps;
+      spread.weights.vertical = 0.0;
+      spread.seed = options.grasps.seed + 1;
+      spread.max_candidates = 2 * options.grasps.max_candidates;
+      t0 = Clock::now();
+      candidates.clear();
+      for (const auto& c : grasp::SampleAntipodalGrasps(target_mesh, com_W, options.gripper, spread))
+        if (c.X_WH.linear().col(2).z() <= -options.min_approach_down) candidates.push_back(c);
+      result.timings_s["grasps"] += Since(t0);
+      result.grasp_candidates += static_cast<int>(candidates.size());
     }
-    diffik::PickPlaceSpec spec;
-    spec.X_WH_pick = candidate.X_WH;
-    spec.X_WO_pick = X_WO;
-    spec.X_WO_place = X_WO_place;
-    spec.place_mode = diffik::PlaceMode::kUprightAnyYaw;
-    // The gripper may touch the target at the pick configurations.
-    collision.SetIgnored(target_shape, {7}, true);
-    t0 = Clock::now();
-    const auto configs = diffik::SolvePickPlace(kin, &collision, spec, q_ready, options.diffik,
-                                                options.pick_place_iterations);
-    ik_s += Since(t0);
-    collision.SetIgnored(target_shape, {7}, false);
-    if (!configs.ok) {
-      last_failure = PlanFailure::kIk;
-      last_message = "pick-place IK: " + configs.message;
-      continue;
+    int checked = 0, tried = 0;
+    for (const auto& candidate : candidates) {
+      if (tried >= options.max_grasps_tried || checked >= options.max_grasps_checked) break;
+      ++checked;
+      // Collision-aware reachability pre-check: a pose IK to the grasp with the collision limits
+      // (the gripper may touch the target); a grasp it cannot reach is not worth the coupled QP.
+      collision.SetIgnored(target_shape, {7}, true);
+      t0 = Clock::now();
+      const diffik::IkResult reach =
+          diffik::SolvePoseIk(kin, &collision, q_ready, candidate.X_WH, options.diffik, 1e-3, 1e-2, 100);
+      ik_s += Since(t0);
+      if (!reach.converged) {
+        collision.SetIgnored(target_shape, {7}, false);
+        ++result.grasps_unreachable;
+        last_failure = PlanFailure::kIk;
+        last_message = "grasp pose out of collision-free reach";
+        continue;
+      }
+      ++result.grasps_tried;
+      ++tried;
+      diffik::PickPlaceSpec spec;
+      spec.X_WH_pick = candidate.X_WH;
+      spec.X_WO_pick = X_WO;
+      spec.X_WO_place = X_WO_place;
+      spec.place_mode = diffik::PlaceMode::kUprightAnyYaw;
+      // The coupled QP from the ready pose; when trapped, the escape from the grasp's own seeds.
+      t0 = Clock::now();
+      auto configs = diffik::SolvePickPlace(kin, &collision, spec, q_ready, options.diffik,
+                                            options.pick_place_iterations);
+      bool escaped = false;
+      if (!configs.ok && options.escape) {
+        ++result.escapes;
+        const auto retry = SolveFromGraspSeeds(kin, collision, spec, reach.q_rad, q_ready, options.escape_place_yaws, options);
+        if (retry.ok) {
+          configs = retry;
+          escaped = true;
+        } else {
+          configs.message += "; escape: " + retry.message;
+        }
+      }
+      ik_s += Since(t0);
+      collision.SetIgnored(target_shape, {7}, false);
+      if (!configs.ok) {
+        last_failure = PlanFailure::kIk;
+        last_message = "pick-place IK: " + configs.message;
+        continue;
+      }
+      // The carried object (its mesh, in the hand at this grasp) is checked along the transfer.
+      motion_options.carried_capsules_T = {motion::BoundingCapsule_T(target_mesh.vertices_W, candidate.X_WH, 0.0)};
+      t0 = Clock::now();
+      const auto motion = motion::BuildPickPlaceMotion(kin, collision, configs, q_ready, q_ready, motion_options);
+      motion_s += Since(t0);
+      for (const auto& [stage, s] : motion.timings_s) result.timings_s["motion_" + stage] += s;
+      if (!motion.ok) {
+        const bool prm = motion.failed_stage == "transfer" || motion.failed_stage == "to_start" ||
+                         motion.failed_stage == "from_start" || motion.failed_stage.find("prm") != std::string::npos;
+        last_failure = prm ? PlanFailure::kPrm : PlanFailure::kTrajectory;
+        last_message = "motion (" + motion.failed_stage + "): " + motion.message;
+        continue;
+      }
+      result.ok = true;
+      result.escaped = escaped;
+      result.plan = motion.trajectory;
+      result.message = "grasp " + std::to_string(result.grasps_tried) + " of " + std::to_string(candidates.size()) +
+                       ", width " + std::to_string(candidate.width_m * 1000.0) + " mm" +
+                       (escaped ? ", coupled IK escaped from the grasp's own seeds" : "") +
+                       (pass == 1 ? ", from the spread (side and angled) candidates" : "");
+      break;
     }
-    t0 = Clock::now();
-    const auto motion = motion::BuildPickPlaceMotion(kin, collision, configs, q_ready, q_ready, motion_options);
-    motion_s += Since(t0);
-    for (const auto& [stage, s] : motion.timings_s) result.timings_s["motion_" + stage] += s;
-    if (!motion.ok) {
-      const bool prm = motion.failed_stage == "transfer" || motion.failed_stage == "to_start" ||
-                       motion.failed_stage == "from_start" || motion.failed_stage.find("prm") != std::string::npos;
-      last_failure = prm ? PlanFailure::kPrm : PlanFailure::kTrajectory;
-      last_message = "motion (" + motion.failed_stage + "): " + motion.message;
-      continue;
-    }
-    result.ok = true;
-    result.plan = motion.trajectory;
-    result.message = "grasp " + std::to_string(result.grasps_tried) + " of " + std::to_string(candidates.size()) +
-                     ", width " + std::to_string(candidate.width_m * 1000.0) + " mm";
-    break;
   }
   result.timings_s["pick_place_ik"] = ik_s;
   result.timings_s["motion"] = motion_s;
   result.timings_s["total"] = Since(t_start);
   if (!result.ok) {
     result.failure = last_failure;
-    result.message = last_message + " (after " + std::to_string(result.grasps_tried) + " grasp(s))";
+    result.message = last_message + " (" + std::to_string(result.grasps_tried) + " grasp(s) tried, " +
+                     std::to_string(result.grasps_unreachable) + " out of collision-free reach, " +
+                     std::to_string(result.escapes) + " escape(s))";
   }
   return result;
 }

@@ -20,7 +20,11 @@ namespace twinpick::planner::pickplace {
 struct OracleOptions {
   grasp::GripperGeometry gripper;
   grasp::AntipodalOptions grasps;
-  int max_grasps_tried = 10;         // candidates tried in score order
+  int max_grasps_tried = 10;         // candidates given the coupled QP, in score order
+  int max_grasps_checked = 60;       // candidates given the reachability pre-check
+  bool escape = true;                // a trapped coupled solve restarts from the grasp's own IK (issue 11)
+  int escape_place_yaws = 8;         // place yaws (around world z) tried for the escape's place seed
+  bool spread_grasps = true;         // when every candidate fails: a second set without the top-down preference
   double min_approach_down = 0.0;    // keep grasps whose approach axis has z_W <= -this (0: horizontal too)
   double place_clearance_m = 0.005;  // object base this far above the rack when released
   diffik::DiffIkOptions diffik;
@@ -39,7 +43,10 @@ struct OracleResult {
   std::string message;
   twin::JointTrajectory plan;
   int grasp_candidates = 0;
-  int grasps_tried = 0;
+  int grasps_tried = 0;        // candidates given the coupled QP
+  int grasps_unreachable = 0;  // candidates the collision-aware pre-check refused
+  int escapes = 0;             // coupled solves restarted from the grasp's own seeds
+  bool escaped = false;        // the plan came from an escape
   std::map<std::string, double> timings_s;  // grasps, pick_place_ik, motion (and its stages), total
 };
 

@@ -81,33 +81,9 @@ PlanningWorld BuildPlanningWorld(const PickPlaceRequest& request) {
 }
 
 std::vector<motion::CarriedCapsule> CarriedCapsules_T(const PlanningWorld& world, const Eigen::Isometry3d& X_WH_pick) {
-  std::vector<motion::CarriedCapsule> out;
-  if (world.object.points_W.empty()) return out;
-  // The completed shape's box in the TCP frame (voxel centres grown by half a voxel).
-  const Eigen::Isometry3d X_HW = X_WH_pick.inverse();
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = Eigen::Vector3d::Constant(-INFINITY);
-  for (const Eigen::Vector3d& p_W : world.object.points_W) {
-    const Eigen::Vector3d p = X_HW * p_W;
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  const double half_voxel = 0.5 * world.voxel_m;
-  lo.array() -= half_voxel;
-  hi.array() += half_voxel;
-  const Eigen::Vector3d centre = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
-  // One capsule along the longest side, its radius covering the box's cross-section.
-  int a = 0;
-  for (int k = 1; k < 3; ++k)
-    if (half[k] > half[a]) a = k;
-  const int b = (a + 1) % 3, c = (a + 2) % 3;
-  motion::CarriedCapsule cap;
-  cap.radius_m = std::hypot(half[b], half[c]);
-  Eigen::Vector3d axis = Eigen::Vector3d::Zero();
-  axis[a] = half[a];
-  cap.a_T_m = centre - axis;
-  cap.b_T_m = centre + axis;
-  out.push_back(cap);
-  return out;
+  // The completed shape's voxel centres grown by half a voxel.
+  if (world.object.points_W.empty()) return {};
+  return {motion::BoundingCapsule_T(world.object.points_W, X_WH_pick, 0.5 * world.voxel_m)};
 }
 
 }  // namespace twinpick::planner::pickplace

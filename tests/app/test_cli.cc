@@ -103,6 +103,21 @@ TEST_F(CliTest, GoodPlanReplaysAndRecords) {
   EXPECT_EQ(runs, 1);
 }
 
+TEST_F(CliTest, AGivenSceneWithAnObjectInTheAirIsRefusedBeforePlanning) {
+  // The scene's target 10 cm above where it rests: settling with physics moves it, exit 2, no plan.
+  twin::Scene floating = scene_;
+  floating.objects[static_cast<size_t>(floating.target_object)].p_WO_m.z() += 0.10;
+  const fs::path scene = dir_ / "floating_scene.json";
+  twin::SaveSceneJson(floating, scene.string());
+  const fs::path out = dir_ / "floating_plan.json";
+  const RunResult r = RunTwinpick("plan --planner oracle --scene " + scene.string() + " --out " + out.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("floating_scene.json"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("objects[" + std::to_string(floating.target_object) + "]"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("cannot stand as given"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST_F(CliTest, WrongJointCountIsBadInput) {
   nlohmann::json j = twin::LogToJson(good_);
   j["planned"][1]["q_rad"].erase(6);

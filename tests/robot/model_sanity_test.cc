@@ -99,11 +99,14 @@ TEST(RobotModel, NamesAndActuatorSetup) {
   }
   EXPECT_DOUBLE_EQ(m->actuator_ctrlrange[2 * idx.gripper_actuator], 0.0);
   EXPECT_DOUBLE_EQ(m->actuator_ctrlrange[2 * idx.gripper_actuator + 1], 1.0);
-  // Pads: capsules (no box-box contact), condim 4, priority over objects.
+  // Pads: capsules (no box-box contact), priority over objects, condim 6 with the 2 x 4 cm
+  // rubber patch's torsional (mu r_mean) and rolling (half width) friction.
   for (int g : {idx.left_pad_geom, idx.right_pad_geom}) {
     EXPECT_EQ(m->geom_type[g], mjGEOM_CAPSULE);
-    EXPECT_EQ(m->geom_condim[g], 4);
+    EXPECT_EQ(m->geom_condim[g], 6);
     EXPECT_EQ(m->geom_priority[g], 1);
+    EXPECT_NEAR(m->geom_friction[3 * g + 1], 0.9 * 0.0119, 1e-4);
+    EXPECT_NEAR(m->geom_friction[3 * g + 2], 0.01, 1e-9);
   }
 }
 

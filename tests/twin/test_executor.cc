@@ -1,5 +1,7 @@
-// The executor: trajectory sampling, tracking through the PD servos with gravity feed-forward,
-// contact events and what the judge makes of a plan that drives the hand into the table.
+// The executor: trajectory sampling, tracking through the PD servos with inverse-dynamics
+// feed-forward, contact events and what the judge makes of a plan that drives the hand into the table.
+#include <cstdio>
+
 #include <gtest/gtest.h>
 
 #include "planner/scripted/scripted_pick_place.h"
@@ -8,6 +10,7 @@
 #include "twin/executor.h"
 #include "twin/input_error.h"
 #include "twin/judge.h"
+#include "twin/trajectory_reference.h"
 
 namespace twinpick::twin {
 namespace {
@@ -75,6 +78,63 @@ TEST(Executor, HandDrivenIntoTheTableIsReportedAsArmContact) {
   bool table_named = false;
   for (const auto& f : v.findings) table_named |= f.find("touched table") != std::string::npos;
   EXPECT_TRUE(table_named) << v.reason;
+}
+
+// A minimum-jerk move of joints 1, 2, 4 and 6 from ready, sampled at the planners' 20 ms knots.
+JointTrajectory MinimumJerkMove(double duration_s) {
+  const auto q0 = planner::ReadyConfiguration();
+  const std::array<double, 7> delta_rad{0.8, 0.5, 0.0, 0.6, 0.0, -0.5, 0.0};
+  JointTrajectory plan;
+  for (double t = 0.0; t <= duration_s + 1e-9; t += 0.02) {
+    const double x = t / duration_s;
+    const double s = x * x * x * (10.0 - 15.0 * x + 6.0 * x * x);
+    auto q = q0;
+    for (int j = 0; j < 7; ++j) q[j] += s * delta_rad[j];
+    plan.push_back(Knot(t, q, 0.0));
+  }
+  return plan;
+}
+
+TEST(TrajectoryReference, VelocityAndAccelerationOfTheKnots) {
+  // q = t^2 on joint 1 at 0.1 s knots: 3-point velocities are exact (2 t), acceleration 2.
+  JointTrajectory plan;
+  for (int i = 0; i <= 10; ++i) {
+    std::array<double, 7> q{};
+    q[0] = 0.01 * i * i;
+    plan.push_back(Knot(0.1 * i, q, i >= 5 ? 1.0 : 0.0));
+  }
+  const TrajectoryReference ref(plan);
+  const ReferenceState mid = ref.At(0.35);
+  EXPECT_NEAR(mid.q_rad[0], 0.5 * (0.09 + 0.16), 1e-12);  // linear between knots, as the plan defines
+  EXPECT_NEAR(mid.qd_rad_s[0], 0.7, 1e-9);
+  EXPECT_NEAR(mid.qdd_rad_s2[0], 2.0, 1e-9);
+  EXPECT_DOUBLE_EQ(ref.At(0.55).gripper, 1.0);
+  // At rest outside the plan's span.
+  EXPECT_DOUBLE_EQ(ref.At(5.0).qd_rad_s[0], 0.0);
+  EXPECT_DOUBLE_EQ(ref.At(5.0).q_rad[0], 1.0);
+  // Knot times must increase.
+  plan[3].t_s = plan[2].t_s;
+  EXPECT_THROW(TrajectoryReference{plan}, InputError);
+}
+
+TEST(Executor, FeedForwardTracksAFeasibleMoveWithinFiveMilliradians) {
+  auto m = testing::CellWith("");
+  const CellIndex idx = CellIndex::Resolve(*m);
+  const JointTrajectory plan = MinimumJerkMove(1.5);  // peak 1.0 rad/s, 3.9 rad/s^2 on joint 1
+  ExecutorOptions options;
+  options.hold_after_s = 0.2;
+  auto d = MakeData(*m);
+  const TrackingError with = SummariseTracking(ExecuteTrajectory(*m, *d, idx, plan, options));
+  options.feed_forward = false;
+  auto d_pd = MakeData(*m);
+  const TrackingError without = SummariseTracking(ExecuteTrajectory(*m, *d_pd, idx, plan, options));
+  ASSERT_TRUE(with.measured);
+  std::printf("tracking max: feed-forward %.3f mrad (median %.3f), PD + gravity only %.1f mrad\n", with.max_rad * 1e3,
+              with.median_rad * 1e3, without.max_rad * 1e3);
+  EXPECT_LE(with.max_rad, 0.005) << "joint " << with.worst_joint << " at t=" << with.t_at_max_s;
+  // PD + gravity alone lags by about kv / kp = 0.1 s: ~0.1 rad at 1 rad/s.
+  EXPECT_GT(without.max_rad, 0.05);
+  EXPECT_LT(with.max_rad, 0.1 * without.max_rad);
 }
 
 TEST(Executor, RejectsTooShortPlansAndBadOptions) {

@@ -204,8 +204,11 @@ OracleResult PlanOracle(const mjModel& m, const mjData& d, const twin::CellIndex
       if (!reach.converged) {
         collision.SetIgnored(target_shape, {7}, false);
         ++result.grasps_unreachable;
-        last_failure = PlanFailure::kIk;
-        last_message = "grasp pose out of collision-free reach";
+        // The reason of a tried candidate (IK, motion) says more than "out of reach": keep it.
+        if (result.grasps_tried == 0) {
+          last_failure = PlanFailure::kIk;
+          last_message = "grasp pose out of collision-free reach";
+        }
         continue;
       }
       ++result.grasps_tried;

@@ -203,11 +203,13 @@ bool ConfigurationFree(const kinematics::ArmKinematics& kin, const kinematics::C
 static std::string WhyInvalid(const kinematics::ArmKinematics& kin, const kinematics::CollisionModel& collision,
                               const Vector7d& q, const PrmOptions& o) {
   std::string why = DescribeCollision(kin, collision, q, o.collision_margin_m, o.self_margin_m);
+  const auto add = [&why](const std::string& part) { why += (why.empty() ? "" : "; ") + part; };
   const Eigen::Isometry3d X_WT = kin.TcpPose(q);
-  if (X_WT.translation().z() < o.tcp_floor_z_m) why += " (TCP below the floor)";
+  if (X_WT.translation().z() < o.tcp_floor_z_m) add("TCP below the floor");
   for (const CarriedCapsule& c : o.carried.capsules_T)
     if (collision.CapsuleInCollision(X_WT * c.a_T_m, X_WT * c.b_T_m, c.radius_m, o.carried.margin_m, o.carried.ignored_shape))
-      why += " (the carried object within " + std::to_string(o.carried.margin_m * 1000.0).substr(0, 4) + " mm of the environment)";
+      add("the carried object (its covering capsule) within " + std::to_string(o.carried.margin_m * 1000.0).substr(0, 4) +
+          " mm of the environment");
   return why;
 }
 

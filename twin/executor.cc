@@ -166,7 +166,10 @@ ExecutionResult ExecuteTrajectory(const mjModel& m, mjData& d, const CellIndex& 
     int step_joint = 0;
     for (int j = 0; j < 7; ++j) {
       const double e = std::abs(d.qpos[idx.arm_qpos[j]] - target.q_rad[j]);
-      if (e > step_error) step_error = e, step_joint = j + 1;
+      if (e > step_error) {
+        step_error = e;
+        step_joint = j + 1;
+      }
     }
     result.tracking_error_rad.push_back(step_error);
     if (step_error > tracking_max) {

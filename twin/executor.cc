@@ -69,22 +69,6 @@ void ExecutorOptions::Validate() const {
     throw InputError("executor options", "joint_limit_tolerance_rad", "must be in [0, 0.5] rad");
 }
 
-TrajectoryPoint SampleTrajectory(const JointTrajectory& plan, double t_s) {
-  if (t_s <= plan.front().t_s) return plan.front();
-  if (t_s >= plan.back().t_s) return plan.back();
-  // Binary search for the knot interval [i-1, i] holding t.
-  const auto it = std::upper_bound(plan.begin(), plan.end(), t_s,
-                                   [](double t, const TrajectoryPoint& p) { return t < p.t_s; });
-  const TrajectoryPoint& b = *it;
-  const TrajectoryPoint& a = *(it - 1);
-  const double s = (t_s - a.t_s) / (b.t_s - a.t_s);
-  TrajectoryPoint out;
-  out.t_s = t_s;
-  for (int j = 0; j < 7; ++j) out.q_rad[j] = a.q_rad[j] + s * (b.q_rad[j] - a.q_rad[j]);
-  out.gripper = a.gripper;
-  return out;
-}
-
 TrackingError SummariseTracking(const ExecutionResult& execution) {
   TrackingError out;
   if (execution.tracking_error_rad.empty()) return out;

@@ -10,6 +10,7 @@
 #include "twin/cell_model.h"
 #include "twin/trajectory.h"
 #include "twin/trajectory_log.h"
+#include "twin/trajectory_reference.h"
 
 namespace twinpick::twin {
 
@@ -44,10 +45,6 @@ struct ExecutionResult {
   double callback_wall_s = 0.0;         // wall time spent in the frame callback
   long steps = 0;
 };
-
-// The arm's joint target at time t: linear between knots, held before the first and after
-// the last. The gripper command is that of the latest knot with t_i <= t.
-TrajectoryPoint SampleTrajectory(const JointTrajectory& plan, double t_s);
 
 // Run the plan from d's current object state: the arm is first put at the plan's first knot
 // (at rest, gripper open as commanded), then driven for the plan's duration + hold_after_s.

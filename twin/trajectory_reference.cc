@@ -5,6 +5,30 @@
 #include "twin/input_error.h"
 
 namespace twinpick::twin {
+namespace {
+
+// Index i of the knot interval [i-1, i] holding t (t strictly inside the plan's span).
+size_t IntervalEnd(const JointTrajectory& plan, double t_s) {
+  const auto it = std::upper_bound(plan.begin(), plan.end(), t_s,
+                                   [](double t, const TrajectoryPoint& p) { return t < p.t_s; });
+  return static_cast<size_t>(it - plan.begin());
+}
+
+}  // namespace
+
+TrajectoryPoint SampleTrajectory(const JointTrajectory& plan, double t_s) {
+  if (t_s <= plan.front().t_s) return plan.front();
+  if (t_s >= plan.back().t_s) return plan.back();
+  const size_t i = IntervalEnd(plan, t_s);
+  const TrajectoryPoint& a = plan[i - 1];
+  const TrajectoryPoint& b = plan[i];
+  const double s = (t_s - a.t_s) / (b.t_s - a.t_s);
+  TrajectoryPoint out;
+  out.t_s = t_s;
+  for (int j = 0; j < 7; ++j) out.q_rad[j] = a.q_rad[j] + s * (b.q_rad[j] - a.q_rad[j]);
+  out.gripper = a.gripper;
+  return out;
+}
 
 TrajectoryReference::TrajectoryReference(const JointTrajectory& plan) : plan_(plan) {
   if (plan.size() < 2) throw InputError("plan", "planned", "needs at least 2 points");
@@ -25,29 +49,21 @@ TrajectoryReference::TrajectoryReference(const JointTrajectory& plan) : plan_(pl
 }
 
 ReferenceState TrajectoryReference::At(double t_s) const {
+  // Position and gripper: the plan itself; outside its span the end knot at rest.
   ReferenceState out;
-  // Before the start / after the end: hold the end knot at rest.
-  if (t_s <= plan_.front().t_s || t_s >= plan_.back().t_s) {
-    const TrajectoryPoint& p = t_s <= plan_.front().t_s ? plan_.front() : plan_.back();
-    out.q_rad = p.q_rad;
-    out.gripper = p.gripper;
-    return out;
-  }
-  // The knot interval [i-1, i] holding t.
-  const auto it = std::upper_bound(plan_.begin(), plan_.end(), t_s,
-                                   [](double t, const TrajectoryPoint& p) { return t < p.t_s; });
-  const size_t i = static_cast<size_t>(it - plan_.begin());
-  const TrajectoryPoint& a = plan_[i - 1];
-  const TrajectoryPoint& b = plan_[i];
-  const double h = b.t_s - a.t_s;
-  const double s = (t_s - a.t_s) / h;
+  const TrajectoryPoint p = SampleTrajectory(plan_, t_s);
+  out.q_rad = p.q_rad;
+  out.gripper = p.gripper;
+  if (t_s <= plan_.front().t_s || t_s >= plan_.back().t_s) return out;
+  // Velocity linear between the knot velocities of the interval holding t; its slope.
+  const size_t i = IntervalEnd(plan_, t_s);
+  const double h = plan_[i].t_s - plan_[i - 1].t_s;
+  const double s = (t_s - plan_[i - 1].t_s) / h;
   for (int j = 0; j < 7; ++j) {
     const double va = knot_velocity_rad_s_[i - 1][j], vb = knot_velocity_rad_s_[i][j];
-    out.q_rad[j] = a.q_rad[j] + s * (b.q_rad[j] - a.q_rad[j]);
     out.qd_rad_s[j] = va + s * (vb - va);
     out.qdd_rad_s2[j] = (vb - va) / h;
   }
-  out.gripper = a.gripper;
   return out;
 }
 

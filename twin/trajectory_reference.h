@@ -16,6 +16,10 @@ struct ReferenceState {
   double gripper = 0.0;               // command of the latest knot reached
 };
 
+// The arm's joint target at time t: linear between knots, held before the first and after
+// the last. The gripper command is that of the latest knot with t_i <= t.
+TrajectoryPoint SampleTrajectory(const JointTrajectory& plan, double t_s);
+
 class TrajectoryReference {
  public:
   // plan: at least 2 knots, strictly increasing times; the plan starts and ends at rest.

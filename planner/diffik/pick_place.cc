@@ -105,6 +105,45 @@ qp::QpStatus PickPlaceProblem::Solve(bool projection) {
   return s.status;
 }
 
+namespace {
+
+// Why a stalled solve is held, for its message: the configuration furthest off, the joints at a
+// limit (within 0.02 rad) and each configuration's nearest obstacle within the collision
+// activation distance. With the six configurations tied by equalities, an unreachable approach or
+// entry shows up as the pick's residual.
+std::string DescribeStall(const kinematics::ArmKinematics& kin, const kinematics::CollisionModel* collision,
+                          const std::array<Vector7d, 6>& q_rad, const PickPlaceErrors& e,
+                          const DiffIkOptions& options) {
+  static const char* kNames[6] = {"pick", "pick approach", "pick entry", "place", "place approach", "place entry"};
+  int worst = 0;
+  for (int k = 1; k < 6; ++k)
+    if (e.position_m[k] > e.position_m[worst]) worst = k;
+  std::string at_limit;
+  for (int k = 0; k < 6; ++k) {
+    std::string joints;
+    for (int j = 0; j < 7; ++j)
+      if (q_rad[k][j] - kin.q_min_rad()[j] < 0.02 || kin.q_max_rad()[j] - q_rad[k][j] < 0.02)
+        joints += (joints.empty() ? "" : ",") + std::to_string(j + 1);
+    if (!joints.empty()) at_limit += std::string(at_limit.empty() ? "" : ", ") + kNames[k] + " joint " + joints;
+  }
+  std::string nearest;
+  for (int k = 0; k < 6 && collision != nullptr; ++k) {
+    kinematics::ArmKinematics::Frames frames;
+    kin.ComputeFrames(q_rad[k], &frames);
+    const auto pairs = collision->ClosePairs(frames, options.collision_activation_m);
+    const auto closest = std::min_element(pairs.begin(), pairs.end(),
+                                          [](const auto& a, const auto& b) { return a.distance_m < b.distance_m; });
+    if (closest == pairs.end()) continue;
+    nearest += std::string(nearest.empty() ? "; nearest: " : ", ") + kNames[k] + " link " +
+               std::to_string(kin.proxies()[closest->proxy].link) + " - " + collision->shape_name(closest->shape) + " " +
+               std::to_string(closest->distance_m * 1000.0).substr(0, 5) + " mm";
+  }
+  return std::string(kNames[worst]) + " configuration " + std::to_string(e.position_m[worst] * 1000.0) + " mm off; " +
+         (at_limit.empty() ? std::string("no joint at its limit") : "at a joint limit: " + at_limit) + nearest;
+}
+
+}  // namespace
+
 PickPlaceConfigurations SolvePickPlace(const kinematics::ArmKinematics& kin,
                                        const kinematics::CollisionModel* collision,
                                        const PickPlaceSpec& spec, const Vector7d& q_seed_rad,
@@ -140,41 +179,8 @@ PickPlaceConfigurations SolvePickPlace(const kinematics::ArmKinematics& kin,
       best = merit(e);
       best_iteration = out.iterations;
     } else if (out.iterations - best_iteration >= kStallWindow) {
-      // Name the configuration that is furthest off (the one a limit holds).
-      static const char* kNames[6] = {"pick", "pick approach", "pick entry", "place", "place approach", "place entry"};
-      int worst = 0;
-      for (int k = 1; k < 6; ++k)
-        if (e.position_m[k] > e.position_m[worst]) worst = k;
-      // Joints at a limit (within 0.02 rad), per configuration.
-      std::string at_limit;
-      for (int k = 0; k < 6; ++k) {
-        const Vector7d& q = problem.q_rad()[k];
-        std::string joints;
-        for (int j = 0; j < 7; ++j)
-          if (q[j] - kin.q_min_rad()[j] < 0.02 || kin.q_max_rad()[j] - q[j] < 0.02)
-            joints += (joints.empty() ? "" : ",") + std::to_string(j + 1);
-        if (!joints.empty()) at_limit += std::string(at_limit.empty() ? "" : ", ") + kNames[k] + " joint " + joints;
-      }
-      // The nearest obstacles of every configuration (what a collision limit is made of).
-      std::string nearest;
-      if (collision != nullptr) {
-        for (int k = 0; k < 6; ++k) {
-          kinematics::ArmKinematics::Frames frames;
-          kin.ComputeFrames(problem.q_rad()[k], &frames);
-          const auto pairs = collision->ClosePairs(frames, options.collision_activation_m);
-          const auto closest = std::min_element(pairs.begin(), pairs.end(), [](const auto& a, const auto& b) {
-            return a.distance_m < b.distance_m;
-          });
-          if (closest == pairs.end()) continue;
-          nearest += std::string(nearest.empty() ? "; nearest: " : ", ") + kNames[k] + " link " +
-                     std::to_string(kin.proxies()[closest->proxy].link) + " - " + collision->shape_name(closest->shape) +
-                     " " + std::to_string(closest->distance_m * 1000.0).substr(0, 5) + " mm";
-        }
-      }
-      out.message = "stalled at iteration " + std::to_string(out.iterations + 1) + " (" + kNames[worst] +
-                    " configuration " + std::to_string(e.position_m[worst] * 1000.0) + " mm off; " +
-                    (at_limit.empty() ? std::string("no joint at its limit") : "at a joint limit: " + at_limit) +
-                    nearest + ")";
+      out.message = "stalled at iteration " + std::to_string(out.iterations + 1) + " (" +
+                    DescribeStall(kin, collision, problem.q_rad(), e, options) + ")";
       ++out.iterations;
       break;
     }

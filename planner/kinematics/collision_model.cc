@@ -118,6 +118,12 @@ Eigen::Isometry3d CapsuleFrame(const Eigen::Vector3d& a, const Eigen::Vector3d& 
   return X;
 }
 
+// Fallback normal from the shape to the proxy: from the shape's origin to the proxy's centre.
+Eigen::Vector3d CentreOffsetNormal(const ProxyW& p, const Shape& s) {
+  const Eigen::Vector3d c = 0.5 * (p.a + p.b) - s.X_WS.translation();
+  return c.norm() > 1e-12 ? c.normalized() : Eigen::Vector3d::UnitZ();
+}
+
 // Robot proxy vs an FCL shape: the separation from FCL's own GJK (tight tolerance: the witness
 // points give the normal). In contact, the proxy's core (its segment, a capsule of radius ~0)
 // against the shape: a capsule is its segment swept by the radius, so while the segment is
@@ -145,10 +151,9 @@ bool FclDistance(const fcl::CollisionGeometryd& proxy_geom, const fcl::Collision
       out->p_capsule_W = core.nearest_points[0] - p.r * n;
       out->normal_W = n;
     } else {
-      const Eigen::Vector3d c = 0.5 * (p.a + p.b) - s.X_WS.translation();
       out->distance_m = -p.r;
       out->p_capsule_W = out->p_other_W = 0.5 * (p.a + p.b);
-      out->normal_W = c.norm() > 1e-12 ? c.normalized() : Eigen::Vector3d::UnitZ();
+      out->normal_W = CentreOffsetNormal(p, s);
     }
     return out->distance_m < threshold;
   }
@@ -161,8 +166,7 @@ bool FclDistance(const fcl::CollisionGeometryd& proxy_geom, const fcl::Collision
   if (n.norm() > 1e-9) {
     out->normal_W = n.normalized();
   } else {
-    const Eigen::Vector3d c = 0.5 * (p.a + p.b) - s.X_WS.translation();
-    out->normal_W = c.norm() > 1e-12 ? c.normalized() : Eigen::Vector3d::UnitZ();
+    out->normal_W = CentreOffsetNormal(p, s);
   }
   return out->distance_m < threshold;
 }

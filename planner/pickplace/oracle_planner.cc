@@ -150,13 +150,17 @@ OracleResult PlanOracle(const mjModel& m, const mjData& d, const twin::CellIndex
   const int body = idx.object_bodies[target];
   const Eigen::Vector3d com_W = grasp::BodyComW(m, d, body);
 
-  // Grasp candidates on the ground-truth mesh, top-down-ish approaches only.
-  auto t0 = Clock::now();
-  std::vector<grasp::GraspCandidate> candidates;
-  for (const auto& c : grasp::SampleAntipodalGrasps(target_mesh, com_W, options.gripper, options.grasps))
-    if (c.X_WH.linear().col(2).z() <= -options.min_approach_down) candidates.push_back(c);
-  result.timings_s["grasps"] = Since(t0);
-  result.grasp_candidates = static_cast<int>(candidates.size());
+  // Grasp candidates on the ground-truth mesh whose approach points down at least min_approach_down.
+  const auto sample = [&](const grasp::AntipodalOptions& grasps) {
+    const auto t = Clock::now();
+    std::vector<grasp::GraspCandidate> out;
+    for (const auto& c : grasp::SampleAntipodalGrasps(target_mesh, com_W, options.gripper, grasps))
+      if (c.X_WH.linear().col(2).z() <= -options.min_approach_down) out.push_back(c);
+    result.timings_s["grasps"] += Since(t);
+    result.grasp_candidates += static_cast<int>(out.size());
+    return out;
+  };
+  std::vector<grasp::GraspCandidate> candidates = sample(options.grasps);
   if (candidates.empty()) {
     result.failure = PlanFailure::kNoGrasp;
     result.message = "no feasible antipodal grasp on the target";
@@ -173,6 +177,7 @@ OracleResult PlanOracle(const mjModel& m, const mjData& d, const twin::CellIndex
   motion::PickPlaceMotionOptions motion_options = options.motion;
   motion_options.target_shape = target_shape;
   double ik_s = 0.0, motion_s = 0.0;
+  Clock::time_point t0;
   PlanFailure last_failure = PlanFailure::kIk;
   std::string last_message;
   for (int pass = 0; pass < (options.spread_grasps ? 2 : 1) && !result.ok; ++pass) {
@@ -183,12 +188,7 @@ OracleResult PlanOracle(const mjModel& m, const mjData& d, const twin::CellIndex
       spread.weights.vertical = 0.0;
       spread.seed = options.grasps.seed + 1;
       spread.max_candidates = 2 * options.grasps.max_candidates;
-      t0 = Clock::now();
-      candidates.clear();
-      for (const auto& c : grasp::SampleAntipodalGrasps(target_mesh, com_W, options.gripper, spread))
-        if (c.X_WH.linear().col(2).z() <= -options.min_approach_down) candidates.push_back(c);
-      result.timings_s["grasps"] += Since(t0);
-      result.grasp_candidates += static_cast<int>(candidates.size());
+      candidates = sample(spread);
     }
     int checked = 0, tried = 0;
     for (const auto& candidate : candidates) {

@@ -46,6 +46,9 @@ void RegisterDatagenCommand(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("--shard", flags->shard, "i/N: this process takes the indices with index % N == i")->capture_default_str();
   cmd->add_option("--object-set", flags->options.object_set, "train (default) or eval (held out)")->capture_default_str();
+  cmd->add_option("--objects", flags->options.objects,
+                  "object catalog JSON or a folder of meshes with <stem>.json descriptors (default: the shipped "
+                  "catalog), e.g. assets/objects/wide/catalog.json");
   cmd->add_option("--depth-noise", flags->options.depth_noise,
                   "cam_pick noise model: none (exact render), kinect or d435 (docs/depth_noise.md)")->capture_default_str();
   cmd->add_option("--candidates", flags->options.candidates_per_object,
@@ -55,7 +58,8 @@ void RegisterDatagenCommand(CLI::App& app, int& exit_code) {
     ParseShard(flags->shard, &o.shard_index, &o.shard_count);
     o.command_line = "twinpick datagen --out " + o.out_dir + " --scenes " + std::to_string(o.num_scenes) +
                      " --seed " + std::to_string(o.seed) + " --label-seed " + std::to_string(o.label_seed) + " --shard " + flags->shard + " --object-set " +
-                     o.object_set + " --candidates " + std::to_string(o.candidates_per_object);
+                     o.object_set + (o.objects.empty() ? "" : " --objects " + o.objects) +
+                     " --candidates " + std::to_string(o.candidates_per_object) + " --depth-noise " + o.depth_noise;
     o.Validate();
     const DatagenSummary summary = RunDatagen(o, std::cerr);
     exit_code = summary.failed > 0 ? kExitTaskFailed : kExitOk;

@@ -36,6 +36,8 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
   cmd->add_flag("--record", config->record, "also write a run directory (log + video) per trial under OUT/runs");
   cmd->add_flag("--no-grs-sort", config->no_grs_sort, "ablation (diffusion): survivors not sorted by GRS");
   cmd->add_flag("--no-valid-mask", config->no_valid_mask, "ablation (diffusion): no validness mask");
+  cmd->add_flag("--no-pose-critic", config->no_pose_critic,
+                "ablation (diffusion): do not apply the weights' pose critic (docs/networks.md)");
   cmd->add_flag("--no-bin-conditioning", config->no_bin_conditioning, "ablation (diffusion): no GRS-bin conditioning");
   cmd->add_option("--weights", config->weights, "network weights file (diffusion / baseline), e.g. the detector-free model");
   cmd->add_flag("--preplace-refine", config->preplace_refine,
@@ -46,8 +48,9 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--pose-error", config->pose_error,
                   "target pose estimate error (sigma): none, default = 3,3,1 or MM,YAW_DEG,TILT_DEG")
       ->capture_default_str();
-  cmd->add_option("--catalog", config->catalog,
-                  "object catalog whose \"eval\" objects make the scenes (default: the shipped held-out set), e.g. "
+  cmd->add_option("--objects,--catalog", config->catalog,
+                  "object catalog JSON (its \"eval\" objects make the scenes) or a folder of meshes with <stem>.json "
+                  "descriptors (default: the shipped held-out set), e.g. assets/objects/wide/catalog.json or "
                   "assets/objects/ycb_shared.json");
   cmd->add_option("--merge", *merge, "join these evaluation folders into --out instead of running")->expected(1, -1);
   cmd->callback([config, shard, merge, &exit_code]() {

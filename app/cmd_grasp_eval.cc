@@ -30,6 +30,15 @@ void RegisterGraspEvalCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--samples", config->samples, "diffusion: poses sampled per GRS bin, in [1, 4096]")->capture_default_str();
   // Test-only: freshly initialised networks instead of a weights file (marked UNTRAINED everywhere).
   cmd->add_option("--untrained-seed", config->untrained_seed, "")->group("");
+  cmd->add_option("--objects", config->objects,
+                  "object catalog JSON or folder of meshes with <stem>.json descriptors; its \"eval\" objects make the "
+                  "scenes (default: the shipped held-out set), e.g. assets/objects/wide/catalog.json");
+  cmd->add_flag("--no-pose-critic", [config](std::int64_t) { config->pose_critic = false; },
+                "diffusion: mask by the voxel validness only, not by the weights' pose critic");
+  cmd->add_option("--mask-stats", config->mask_stats,
+                  "diffusion: per scene, try this many unmasked top-bin samples in the floating hand and report the "
+                  "masks' precision / recall, in [0, 64]")
+      ->capture_default_str();
   cmd->callback([config, &exit_code]() {
     if (config->untrained_seed < -1) {
       throw twin::InputError("--untrained-seed", "untrained_seed", "must be >= 0");

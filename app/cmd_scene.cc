@@ -37,6 +37,7 @@ void RegisterSceneCommand(CLI::App& app, int& exit_code) {
     std::string out;
     twin::SceneOptions options;
     std::string depth_noise = "none", pose_error = "none";
+    std::string objects;  // catalog JSON or mesh folder ("" = the shipped catalog)
   };
   auto flags = std::make_shared<Flags>();
   cmd->add_option("--scenario", flags->scenario, "1 centre, 2 far pick, 3 obstacles beside the rack")->capture_default_str();
@@ -45,6 +46,9 @@ void RegisterSceneCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--min-objects", flags->options.min_objects, "fewest objects, 1..5")->capture_default_str();
   cmd->add_option("--max-objects", flags->options.max_objects, "most objects, 1..5")->capture_default_str();
   cmd->add_option("--object-set", flags->options.object_set, "train or eval (held-out shapes)")->capture_default_str();
+  cmd->add_option("--objects", flags->objects,
+                  "object catalog JSON or a folder of meshes with <stem>.json descriptors (default: the shipped catalog), "
+                  "e.g. assets/objects/wide/catalog.json");
   cmd->add_option("--depth-noise", flags->depth_noise, "noise model of the depth images: none, kinect or d435")
       ->capture_default_str();
   cmd->add_option("--pose-error", flags->pose_error, "error of target.json's pose estimate: none, default or MM,DEG,DEG")
@@ -56,7 +60,7 @@ void RegisterSceneCommand(CLI::App& app, int& exit_code) {
     const twin::PoseErrorModel pose_error = twin::ParsePoseErrorModel(flags->pose_error);
     // Generate and settle.
     std::cerr << "twinpick scene: scenario " << flags->scenario << ", seed " << flags->seed << "\n";
-    const auto catalog = twin::LoadObjectCatalog(twin::AssetsDir() + "/objects/catalog.json");
+    const auto catalog = twin::LoadObjectsArgument(flags->objects);
     const twin::Scene scene = twin::GenerateScene(flags->scenario, flags->seed, catalog, twin::MjcfDir(), flags->options);
     twin::ModelPtr model = twin::LoadSceneModel(scene, twin::MjcfDir());
     twin::DataPtr data = twin::MakeData(*model);

@@ -30,7 +30,7 @@ std::atomic<bool> g_stop{false};
 extern "C" void OnSigint(int) { g_stop = true; }
 
 struct TrainFlags {
-  std::string data, out, checkpoint, report;
+  std::string data, out, checkpoint, report, val_data;
   int epochs = 20, max_scenes = 0, val_samples = 8, val_sample_scenes = 60;
   bool diffusion_only = false, no_bin_conditioning = false;
   learning::TrainOptions opt;
@@ -56,7 +56,8 @@ std::string DatasetId(const std::string& dir, size_t scenes) {
 std::string TermsJson(const learning::LossTerms& t) {
   std::ostringstream s;
   s << "{\"validness\": " << t.validness << ", \"grs\": " << t.grs << ", \"rotation\": " << t.rotation
-    << ", \"width\": " << t.width << ", \"diffusion\": " << t.diffusion << ", \"total\": " << t.total << "}";
+    << ", \"width\": " << t.width << ", \"critic\": " << t.critic << ", \"diffusion\": " << t.diffusion
+    << ", \"total\": " << t.total << "}";
   return s.str();
 }
 
@@ -128,7 +129,25 @@ int RunTrain(TrainFlags& f) {
            << ", \"train\": " << TermsJson(h.train) << ", \"val\": " << TermsJson(h.val) << "}";
   }
   report << "\n  ],\n  \"wall_s_all_epochs\": " << wall_total << ",\n  \"validation\": "
-         << learning::ValidationFiguresJson(fig) << "\n}\n";
+         << learning::ValidationFiguresJson(fig);
+  // --val-data: the same figures and losses on scenes of other (held-out) shapes.
+  if (!f.val_data.empty()) {
+    std::vector<learning::TrainingScene> held;
+    for (const std::string& file : planner::grasp::ListGraspSamples(f.val_data))
+      held.push_back(learning::MakeTrainingScene(planner::grasp::ReadGraspSample(file), fs::path(file).filename().string()));
+    if (held.empty()) throw twin::InputError(f.val_data, "--val-data", "holds no scene samples (*.tpgs)");
+    std::vector<const learning::TrainingScene*> held_ptr;
+    for (const auto& s : held) held_ptr.push_back(&s);
+    const learning::ValidationFigures held_fig =
+        learning::ComputeValidationFigures(*nets, held_ptr, f.val_samples, f.val_sample_scenes, opt.seed + 7);
+    const learning::LossTerms held_loss = learning::EvaluateLosses(*nets, held, opt.joint, opt.bin_conditioning, opt.seed);
+    report << ",\n  \"val_data\": \"" << f.val_data << "\",\n  \"val_data_scenes\": " << held.size()
+           << ",\n  \"val_data_loss\": " << TermsJson(held_loss)
+           << ",\n  \"val_data_validation\": " << learning::ValidationFiguresJson(held_fig);
+    std::cout << "held-out shapes (" << held.size() << " scenes): loss " << TermsJson(held_loss) << "\n"
+              << learning::ValidationFiguresJson(held_fig) << "\n";
+  }
+  report << "\n}\n";
   const std::string report_path = f.report.empty() ? f.out + ".report.json" : f.report;
   twin::WriteFileAtomic(report_path, report.str());
   std::cout << "validation: " << learning::ValidationFiguresJson(fig) << "\nreport " << report_path << std::endl;
@@ -157,6 +176,9 @@ void RegisterTrainCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--max-scenes", f->max_scenes, "use the first N samples only (0: all)");
   cmd->add_option("--max-batches", f->opt.max_batches_per_epoch, "batches per epoch at most (0: all)");
   cmd->add_option("--progress-every", f->opt.progress_every, "batches per progress line (default 10)");
+  cmd->add_option("--val-data", f->val_data,
+                  "after training, also report the validation figures and losses on this folder's scenes (e.g. "
+                  "held-out shapes: `twinpick datagen --object-set eval`)");
   cmd->add_option("--val-samples", f->val_samples, "SampleGraspPoses outputs per validation scene (default 8)");
   cmd->callback([f, &exit_code] {
     try {

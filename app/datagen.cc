@@ -41,7 +41,7 @@ using planner::grasp::GraspSample;
 struct Generator {
   explicit Generator(const DatagenOptions& o)
       : options(o), mjcf_dir(twin::MjcfDir()),
-        catalog(twin::LoadObjectCatalog(twin::AssetsDir() + "/objects/catalog.json")),
+        catalog(twin::LoadObjectsArgument(o.objects)),
         objects_dir((fs::path(o.out_dir) / "objects").string()) {
     labels.num_candidates = o.candidates_per_object;
   }
@@ -261,6 +261,7 @@ void WriteDatasetCard(const std::string& out_dir, const DatagenOptions& options,
   j["grs_bin_histogram_valid"] = bins;
   j["grs_valid_quantiles_N"] = {{"p10", quantile(0.1)}, {"p50", quantile(0.5)}, {"p90", quantile(0.9)}};
   j["object_set"] = options.object_set;
+  j["objects"] = options.objects.empty() ? std::string("shipped catalog") : options.objects;
   j["seed"] = options.seed;
   j["label_seed"] = options.label_seed;
   j["candidates_per_object"] = options.candidates_per_object;
@@ -290,6 +291,7 @@ void WriteDatasetCard(const std::string& out_dir, const DatagenOptions& options,
   md << buf;
   std::snprintf(buf, sizeof buf, "| negative points | %ld |\n", negatives);
   md << buf;
+  md << "| objects | " << (options.objects.empty() ? std::string("shipped catalog") : options.objects) << " |\n";
   md << "| object set | " << options.object_set << " |\n";
   md << "| depth noise | " << options.depth_noise << " |\n";
   std::snprintf(buf, sizeof buf, "| wall time | last run %.0f s, all runs %.0f s |\n", run.wall_s, total_wall_s);

@@ -20,6 +20,7 @@ struct DatagenOptions {
   int shard_index = 0;             // this process takes the indices with i % shard_count == shard_index
   int shard_count = 1;
   std::string object_set = "train";
+  std::string objects;             // --objects: catalog JSON or mesh folder ("" = the shipped catalog)
   int candidates_per_object = 32;  // antipodal candidates simulated per object (x 2 modes)
   // cam_pick's noise model (issue 10, docs/depth_noise.md): none (the exact render), kinect, d435.
   // With noise the frame also gets the planners' depth-hole filling, so the volumes are what a

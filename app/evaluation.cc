@@ -88,6 +88,7 @@ PlanSceneOptions EvalPlanOptions(const EvaluationConfig& config) {
   options.weights_path = config.weights;
   options.planner.ablations.grs_sorting = !config.no_grs_sort;
   options.planner.ablations.validness_mask = !config.no_valid_mask;
+  options.planner.ablations.pose_critic = !config.no_pose_critic;
   options.planner.ablations.bin_conditioning = !config.no_bin_conditioning;
   options.sensors.depth_noise = config.depth_noise;
   options.sensors.pose_error = twin::ParsePoseErrorModel(config.pose_error);
@@ -135,7 +136,7 @@ void EvaluationConfig::Validate() const {
     throw twin::InputError("--shard", "shard", "must be i/N with 0 <= i < N <= 1000");
   if (out_dir.empty()) throw twin::InputError("--out", "out", "must name a folder");
   const std::pair<bool, const char*> ablations[] = {
-      {no_grs_sort, "--no-grs-sort"}, {no_valid_mask, "--no-valid-mask"}, {no_bin_conditioning, "--no-bin-conditioning"}};
+      {no_grs_sort, "--no-grs-sort"}, {no_valid_mask, "--no-valid-mask"}, {no_pose_critic, "--no-pose-critic"}, {no_bin_conditioning, "--no-bin-conditioning"}};
   for (const auto& [on, flag] : ablations)
     if (on && planner != "diffusion")
       throw twin::InputError(flag, "planner", "is an ablation of --planner diffusion only (got " + planner + ")");
@@ -148,18 +149,15 @@ void EvaluationConfig::Validate() const {
   twin::ParsePoseErrorModel(pose_error);
   if (preplace_refine && record)
     throw twin::InputError("--preplace-refine", "record", "cannot be combined with --record (no video of a split execution)");
-  if (!catalog.empty()) {
-    if (!fs::is_regular_file(catalog)) throw twin::InputError("--catalog", "catalog", "no such file: " + catalog);
-    if (twin::LoadObjectCatalog(catalog).eval.empty())
-      throw twin::InputError(catalog, "eval", "must list at least one object (the evaluation's objects)");
-  }
+  if (!catalog.empty() && twin::LoadObjectsArgument(catalog).eval.empty())
+    throw twin::InputError(catalog, "eval", "must list at least one object (the evaluation's objects)");
 }
 
 nlohmann::json EvaluationConfig::GroupIdentity() const {
   nlohmann::json j = {{"planner", planner},         {"scenario", scenario},
           {"scenes", scenes},           {"seed", seed},
           {"min_objects", min_objects}, {"max_objects", max_objects},
-          {"no_grs_sort", no_grs_sort}, {"no_valid_mask", no_valid_mask},
+          {"no_grs_sort", no_grs_sort}, {"no_valid_mask", no_valid_mask}, {"no_pose_critic", no_pose_critic},
           {"no_bin_conditioning", no_bin_conditioning}, {"weights", weights},
           {"preplace_refine", preplace_refine}, {"depth_noise", depth_noise},
           {"pose_error", pose_error}};
@@ -178,6 +176,7 @@ std::string EvaluationConfig::Label() const {
   std::string s = planner + ", scenario " + std::to_string(scenario);
   if (no_grs_sort) s += ", no GRS sorting";
   if (no_valid_mask) s += ", no validness mask";
+  if (no_pose_critic) s += ", no pose critic";
   if (no_bin_conditioning) s += ", no bin conditioning";
   if (!weights.empty()) s += ", weights " + fs::path(weights).filename().string();
   if (preplace_refine) s += ", pre-place refinement";
@@ -200,12 +199,13 @@ std::string EvaluationConfig::Command() const {
   if (shard_count > 1) c << " --shard " << shard_index << "/" << shard_count;
   if (no_grs_sort) c << " --no-grs-sort";
   if (no_valid_mask) c << " --no-valid-mask";
+  if (no_pose_critic) c << " --no-pose-critic";
   if (no_bin_conditioning) c << " --no-bin-conditioning";
   if (!weights.empty()) c << " --weights " << weights;
   if (preplace_refine) c << " --preplace-refine";
   if (!depth_noise.empty() && depth_noise != "kinect") c << " --depth-noise " << depth_noise;
   if (!pose_error.empty() && pose_error != "default") c << " --pose-error " << pose_error;
-  if (!catalog.empty()) c << " --catalog " << catalog;
+  if (!catalog.empty()) c << " --objects " << catalog;
   return c.str();
 }
 
@@ -220,6 +220,7 @@ EvaluationConfig ConfigFromJson(const nlohmann::json& j, const std::string& sour
     c.max_objects = j.at("max_objects").get<int>();
     c.no_grs_sort = j.at("no_grs_sort").get<bool>();
     c.no_valid_mask = j.at("no_valid_mask").get<bool>();
+    c.no_pose_critic = j.value("no_pose_critic", false);
     c.no_bin_conditioning = j.at("no_bin_conditioning").get<bool>();
     c.weights = j.at("weights").get<std::string>();
     c.preplace_refine = j.at("preplace_refine").get<bool>();
@@ -503,8 +504,7 @@ std::vector<TrialRecord> RunEvaluation(const EvaluationConfig& config, std::ostr
   std::vector<int> mine;
   for (int k = 0; k < config.scenes; ++k)
     if (config.OwnsScene(k)) mine.push_back(k);
-  const auto catalog =
-      twin::LoadObjectCatalog(config.catalog.empty() ? twin::AssetsDir() + "/objects/catalog.json" : config.catalog);
+  const auto catalog = twin::LoadObjectsArgument(config.catalog);
   twin::SceneOptions scene_options;
   scene_options.object_set = "eval";
   scene_options.min_objects = config.min_objects;

@@ -29,6 +29,7 @@ struct EvaluationConfig {
   // Ablations (diffusion only; FACTS §1 Table II) and the planner's weights.
   bool no_grs_sort = false;
   bool no_valid_mask = false;
+  bool no_pose_critic = false;   // ablation (diffusion): weights with a pose critic, critic not applied
   bool no_bin_conditioning = false;
   std::string weights;            // "" = the planner's default weights
   bool preplace_refine = false;   // re-estimate the in-hand pose at the rack camera before placing

@@ -139,7 +139,19 @@ std::string ResultsMarkdown(const GraspEvalConfig& config, const std::string& ne
      << "| floating-hand trial | " << Fixed(1e3 * s.trial_mean_s, 1) << " ms |\n";
   if (config.detector == "diffusion") {
     md << "\nDiffusion samples: " << s.samples_drawn << " drawn, " << s.samples_in_mask << " passed the validness mask (>= "
-       << config.validness_mask << ").\n";
+       << config.validness_mask << ")" << (config.pose_critic ? " and the pose critic (>= 0.5, when the weights hold one)" : "")
+       << ".\n";
+    if (s.mask_tried > 0) {
+      // Precision = lifted among the passed; recall = passed among the lifted.
+      auto pct = [](double a, double b) { return b > 0 ? Fixed(100.0 * a / b, 1) + " %" : std::string("-"); };
+      md << "\nMasks on " << s.mask_tried << " unmasked top-bin samples tried in the floating hand (--mask-stats), "
+         << s.mask_successes << " lifted (" << pct(s.mask_successes, s.mask_tried) << "):\n\n"
+         << "| mask | passed | precision | recall |\n|---|---|---|---|\n"
+         << "| validness at the TCP voxel | " << s.validness_pass << " | " << pct(s.validness_pass_success, s.validness_pass)
+         << " | " << pct(s.validness_pass_success, s.mask_successes) << " |\n"
+         << "| pose critic | " << s.critic_pass << " | " << pct(s.critic_pass_success, s.critic_pass) << " | "
+         << pct(s.critic_pass_success, s.mask_successes) << " |\n";
+    }
   }
   md << "\n| scene | seed | objects | target | outcome | validness | GRS [N] | lift [mm] |\n|---|---|---|---|---|---|---|---|\n";
   for (const auto& t : trials) {
@@ -232,7 +244,24 @@ GraspTrialRecord RunScene(const GraspEvalConfig& config, const planner::learning
     }
   } else {
     std::mt19937_64 rng(t.scene_seed * 0x9E3779B97F4A7C15ull + 1);
-    const DiffusionChoice c = ChooseDiffusionGrasp(nets, volumes, config.samples, config.validness_mask, rng);
+    const bool critic = config.pose_critic && nets.info().pose_critic;
+    const DiffusionChoice c =
+        ChooseDiffusionGrasp(nets, volumes, config.samples, config.validness_mask, rng, critic ? 0.5 : -1.0);
+    // --mask-stats: the first unmasked samples of the top bin, each tried in the floating hand.
+    const int n_stats = std::min<int>(config.mask_stats, static_cast<int>(c.top_bin_poses.size()));
+    if (n_stats > 0) {
+      const std::vector<Eigen::Isometry3d> tried(c.top_bin_poses.begin(), c.top_bin_poses.begin() + n_stats);
+      const std::vector<float> p = nets.info().pose_critic ? nets.PoseValidness(volumes, tried) : std::vector<float>();
+      for (int i = 0; i < n_stats; ++i) {
+        GraspTrialRecord::MaskSample m;
+        const int idx = DetectorVoxelOf(volumes, tried[i].translation());
+        m.validness_pass = idx >= 0 && At(volumes.validness, idx) >= config.validness_mask;
+        m.critic = p.empty() ? -1.0 : p[i];
+        m.success = twin::RunFloatingGraspTrial(scene, scene.target_object, tried[i], mjcf_dir).outcome ==
+                    twin::FloatingTrialOutcome::kSuccess;
+        t.mask_samples.push_back(m);
+      }
+    }
     t.samples_drawn = c.samples_drawn;
     t.samples_in_mask = c.samples_in_mask;
     t.grs_bin = c.grs_bin;
@@ -270,6 +299,9 @@ void GraspEvalConfig::Validate() const {
   if (scenes < 1 || scenes > 100000) throw twin::InputError("--scenes", "scenes", std::to_string(scenes) + " outside [1, 100000]");
   render::DepthNoiseByName(depth_noise);
   if (samples < 1 || samples > 4096) throw twin::InputError("--samples", "samples", std::to_string(samples) + " outside [1, 4096]");
+  if (mask_stats < 0 || mask_stats > 64)
+    throw twin::InputError("--mask-stats", "mask_stats", std::to_string(mask_stats) + " outside [0, 64]");
+  if (!objects.empty()) twin::LoadObjectsArgument(objects);
   if (!(validness_mask >= 0.0 && validness_mask <= 1.0)) {
     throw twin::InputError("--validness-mask", "validness_mask", std::to_string(validness_mask) + " outside [0, 1]");
   }
@@ -292,6 +324,9 @@ nlohmann::json GraspEvalConfig::Identity() const {
           {"samples", samples},
           {"validness_mask", validness_mask},
           {"depth_noise", depth_noise},
+          {"objects", objects},
+          {"pose_critic", pose_critic},
+          {"mask_stats", mask_stats},
           {"scenario", kScenario},
           {"object_set", "eval"}};
 }
@@ -306,8 +341,17 @@ std::string GraspEvalConfig::Command() const {
   }
   if (detector == "diffusion") c << " --samples " << samples;
   if (depth_noise != "kinect") c << " --depth-noise " << depth_noise;
+  if (!objects.empty()) c << " --objects " << objects;
+  if (!pose_critic) c << " --no-pose-critic";
+  if (mask_stats > 0) c << " --mask-stats " << mask_stats;
   if (!out_dir.empty()) c << " --out " << out_dir;
   return c.str();
+}
+
+nlohmann::json MaskSamplesJson(const std::vector<GraspTrialRecord::MaskSample>& samples) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& m : samples) a.push_back({{"validness_pass", m.validness_pass}, {"critic", m.critic}, {"success", m.success}});
+  return a;
 }
 
 nlohmann::json ToJson(const GraspTrialRecord& t) {
@@ -327,6 +371,7 @@ nlohmann::json ToJson(const GraspTrialRecord& t) {
           {"grs_bin", t.grs_bin},
           {"samples_drawn", t.samples_drawn},
           {"samples_in_mask", t.samples_in_mask},
+          {"mask_samples", MaskSamplesJson(t.mask_samples)},
           {"time_s", {{"scene", t.scene_s}, {"perception", t.perception_s}, {"tsdf", t.tsdf_s},
                       {"detect", t.detect_s}, {"select", t.select_s}, {"trial", t.trial_s}}}};
 }
@@ -349,6 +394,8 @@ GraspTrialRecord GraspTrialFromJson(const nlohmann::json& j) {
   t.grs_bin = j.at("grs_bin").get<int>();
   t.samples_drawn = j.at("samples_drawn").get<int>();
   t.samples_in_mask = j.at("samples_in_mask").get<int>();
+  for (const auto& m : j.value("mask_samples", nlohmann::json::array()))
+    t.mask_samples.push_back({m.at("validness_pass").get<bool>(), m.at("critic").get<double>(), m.at("success").get<bool>()});
   const auto& time = j.at("time_s");
   t.scene_s = time.at("scene").get<double>();
   t.perception_s = time.at("perception").get<double>();
@@ -368,6 +415,15 @@ GraspEvalSummary SummariseGraspTrials(const std::vector<GraspTrialRecord>& trial
     ++s.outcomes[t.outcome];
     s.samples_drawn += t.samples_drawn;
     s.samples_in_mask += t.samples_in_mask;
+    for (const auto& m : t.mask_samples) {
+      const bool critic_pass = m.critic >= 0.5;
+      ++s.mask_tried;
+      s.mask_successes += m.success;
+      s.validness_pass += m.validness_pass;
+      s.validness_pass_success += m.validness_pass && m.success;
+      s.critic_pass += critic_pass;
+      s.critic_pass_success += critic_pass && m.success;
+    }
     s.scene_mean_s += t.scene_s;
     s.perception_mean_s += t.perception_s;
     s.tsdf_mean_s += t.tsdf_s;
@@ -396,6 +452,9 @@ nlohmann::json ToJson(const GraspEvalSummary& s) {
           {"outcomes", s.outcomes},
           {"samples_drawn", s.samples_drawn},
           {"samples_in_mask", s.samples_in_mask},
+          {"mask_stats", {{"tried", s.mask_tried}, {"successes", s.mask_successes},
+                          {"validness_pass", s.validness_pass}, {"validness_pass_success", s.validness_pass_success},
+                          {"critic_pass", s.critic_pass}, {"critic_pass_success", s.critic_pass_success}}},
           {"time_mean_s", {{"scene", s.scene_mean_s}, {"perception", s.perception_mean_s}, {"tsdf", s.tsdf_mean_s},
                            {"detect", s.detect_mean_s},
                            {"select", s.select_mean_s}, {"trial_executed", s.trial_mean_s}}}};
@@ -410,15 +469,20 @@ int DetectorVoxelOf(const planner::learning::DetectorVolumes& volumes, const Eig
 
 DiffusionChoice ChooseDiffusionGrasp(const planner::learning::GraspNetworks& nets,
                                      const planner::learning::DetectorVolumes& volumes, int samples,
-                                     double validness_mask, std::mt19937_64& rng) {
+                                     double validness_mask, std::mt19937_64& rng, double critic_threshold) {
   DiffusionChoice choice;
   // Highest bin first; a lower bin only when nothing of the higher one survives the mask.
   for (int bin = planner::grasp::kNumGrsBins - 1; bin >= 0 && !choice.found; --bin) {
     const std::vector<Eigen::Isometry3d> poses = planner::learning::SampleGraspPoses(nets, volumes, samples, bin, rng);
+    if (bin == planner::grasp::kNumGrsBins - 1) choice.top_bin_poses = poses;
     choice.samples_drawn += static_cast<int>(poses.size());
-    for (const Eigen::Isometry3d& X_WH : poses) {
+    const std::vector<float> critic =
+        critic_threshold >= 0.0 ? nets.PoseValidness(volumes, poses) : std::vector<float>(poses.size(), 1.0f);
+    for (size_t i = 0; i < poses.size(); ++i) {
+      const Eigen::Isometry3d& X_WH = poses[i];
       const int idx = DetectorVoxelOf(volumes, X_WH.translation());
       if (idx < 0 || !(At(volumes.validness, idx) >= validness_mask)) continue;
+      if (critic_threshold >= 0.0 && critic[i] < critic_threshold) continue;
       ++choice.samples_in_mask;
       const double grs_N = At(volumes.grs_N, idx);
       if (!choice.found || grs_N > choice.grs_N) {
@@ -454,7 +518,7 @@ std::vector<GraspTrialRecord> RunGraspEvaluation(const GraspEvalConfig& config,
     if (t.scene_index >= 0 && t.scene_index < config.scenes) done[t.scene_index] = true;
   }
 
-  const twin::ObjectCatalog catalog = twin::LoadObjectCatalog(twin::AssetsDir() + "/objects/catalog.json");
+  const twin::ObjectCatalog catalog = twin::LoadObjectsArgument(config.objects);
   std::ofstream out(checkpoint, std::ios::app);
   int successes = 0;
   for (const auto& t : trials) successes += t.outcome == "success";

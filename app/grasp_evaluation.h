@@ -31,6 +31,10 @@ struct GraspEvalConfig {
   double validness_mask = 0.5;      // diffusion: a sample's TCP voxel needs at least this validness
   std::string out_dir;              // results folder ("" = the command's default)
   std::string depth_noise = "kinect";  // cam_pick's noise model (issue 10): none, kinect, d435
+  std::string objects;              // --objects: catalog JSON or mesh folder ("" = the shipped catalog); its eval list
+  bool pose_critic = true;          // diffusion: also mask by the weights' pose critic (when they hold one)
+  int mask_stats = 0;               // diffusion: per scene, try this many unmasked top-bin samples in the floating
+                                    // hand to measure the masks' precision / recall, in [0, 64]
 
   void Validate() const;            // throws twin::InputError naming the flag and the allowed range
   bool Untrained() const { return untrained_seed >= 0; }
@@ -57,6 +61,13 @@ struct GraspTrialRecord {
   int grs_bin = -1;                 // diffusion: the bin the chosen sample came from
   int samples_drawn = 0;            // diffusion: over every bin tried
   int samples_in_mask = 0;          // diffusion: samples whose TCP voxel passed the validness mask
+  // --mask-stats: unmasked samples tried in the floating hand, with what each mask said.
+  struct MaskSample {
+    bool validness_pass = false;    // TCP voxel validness >= --validness-mask
+    double critic = -1.0;           // pose critic probability (-1: no critic)
+    bool success = false;           // the floating-hand trial lifted the target
+  };
+  std::vector<MaskSample> mask_samples;
   // Wall time per stage [s].
   double scene_s = 0.0;             // generation + settling + model
   double perception_s = 0.0;        // renderer set-up + cam_pick render + both TSDF volumes
@@ -77,6 +88,9 @@ struct GraspEvalSummary {
   double success_rate_executed = 0.0;  // successes / executed
   std::map<std::string, int> outcomes;
   long long samples_drawn = 0, samples_in_mask = 0;
+  // --mask-stats: the masks on unmasked samples tried in the floating hand (positive = lifted).
+  long long mask_tried = 0, mask_successes = 0;
+  long long validness_pass = 0, validness_pass_success = 0, critic_pass = 0, critic_pass_success = 0;
   double scene_mean_s = 0.0, perception_mean_s = 0.0, tsdf_mean_s = 0.0, detect_mean_s = 0.0, select_mean_s = 0.0, trial_mean_s = 0.0;
 };
 GraspEvalSummary SummariseGraspTrials(const std::vector<GraspTrialRecord>& trials);
@@ -96,10 +110,12 @@ struct DiffusionChoice {
   int samples_in_mask = 0;
   double validness = 0.0;
   double grs_N = 0.0;
+  std::vector<Eigen::Isometry3d> top_bin_poses;  // every sample of the highest bin, unmasked
 };
+// critic_threshold < 0: no pose critic; else a sample also needs the critic's probability >= it.
 DiffusionChoice ChooseDiffusionGrasp(const planner::learning::GraspNetworks& nets,
                                      const planner::learning::DetectorVolumes& volumes, int samples,
-                                     double validness_mask, std::mt19937_64& rng);
+                                     double validness_mask, std::mt19937_64& rng, double critic_threshold = -1.0);
 
 // Runs (or resumes) the evaluation; writes config.out_dir/{checkpoint.jsonl, results.md,
 // results.json}. networks_label says which networks ran (shown in the results, e.g. the

@@ -51,12 +51,17 @@ TriangleMesh RevolveProfile(const std::vector<ProfilePoint>& profile, int segmen
 
 TriangleMesh ExtrudePolygon(const std::vector<Eigen::Vector2d>& polygon_ccw, double z0_m,
                             double z1_m, int layers) {
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  for (const auto& p : polygon_ccw) centre += p;
+  if (!polygon_ccw.empty()) centre /= static_cast<double>(polygon_ccw.size());
+  return ExtrudePolygonFrom(polygon_ccw, centre, z0_m, z1_m, layers);
+}
+
+TriangleMesh ExtrudePolygonFrom(const std::vector<Eigen::Vector2d>& polygon_ccw,
+                                const Eigen::Vector2d& centre, double z0_m, double z1_m, int layers) {
   const int n = static_cast<int>(polygon_ccw.size());
   if (n < 3 || !(z1_m > z0_m) || layers < 1) throw std::invalid_argument("ExtrudePolygon: bad polygon");
   TriangleMesh mesh;
-  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
-  for (const auto& p : polygon_ccw) centre += p;
-  centre /= n;
   // Vertices: ring l (0..layers) holds indices l*n .. l*n+n-1; then bottom and top centres.
   for (int l = 0; l <= layers; ++l) {
     const double z = l == layers ? z1_m : z0_m + (z1_m - z0_m) * l / layers;

@@ -26,6 +26,12 @@ TriangleMesh RevolveProfile(const std::vector<ProfilePoint>& profile, int segmen
 TriangleMesh ExtrudePolygon(const std::vector<Eigen::Vector2d>& polygon_ccw, double z0_m,
                             double z1_m, int layers = 1);
 
+// The same with the fan centre given: any point from which the whole polygon is visible
+// (L- and T-shaped outlines, whose vertex mean lies outside them).
+TriangleMesh ExtrudePolygonFrom(const std::vector<Eigen::Vector2d>& polygon_ccw,
+                                const Eigen::Vector2d& fan_centre, double z0_m, double z1_m,
+                                int layers = 1);
+
 // A circular tube of radius_m swept along an open polyline lying in the XZ plane, ends capped.
 TriangleMesh SweepTubeXZ(const std::vector<Eigen::Vector3d>& path_m, double radius_m,
                          int segments);

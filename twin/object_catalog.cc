@@ -1,10 +1,13 @@
 #include "twin/object_catalog.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "twin/data_paths.h"
 #include "twin/input_error.h"
 #include "twin/mesh_io.h"
 #include "twin/object_json.h"
@@ -167,6 +170,37 @@ ObjectDescriptor LoadObjectDescriptor(const std::string& path) {
   const fs::path p(path);
   const std::string base = p.parent_path().empty() ? "." : p.parent_path().string();
   return ParseObjectDescriptor(root, path, "", base, p.stem().string());
+}
+
+ObjectCatalog LoadObjectsArgument(const std::string& path, const std::string& flag) {
+  if (path.empty()) return LoadObjectCatalog(AssetsDir() + "/objects/catalog.json");
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(path, flag, "no such catalog file or mesh folder");
+  if (!fs::is_directory(path, ec)) return LoadObjectCatalog(path);
+  // A folder of meshes: sorted by name, each with its descriptor beside it.
+  std::vector<fs::path> meshes;
+  for (const auto& e : fs::directory_iterator(path, ec)) {
+    std::string ext = e.path().extension().string();
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (e.is_regular_file() && (ext == ".obj" || ext == ".stl" || ext == ".ply")) meshes.push_back(e.path());
+  }
+  if (ec) throw InputError(path, flag, "cannot read folder: " + ec.message());
+  std::sort(meshes.begin(), meshes.end());
+  if (meshes.empty()) throw InputError(path, flag, "folder holds no .obj, .stl or .ply mesh");
+  ObjectCatalog catalog;
+  for (const fs::path& mesh : meshes) {
+    const fs::path descriptor = fs::path(mesh).replace_extension(".json");
+    if (!fs::is_regular_file(descriptor))
+      throw InputError(descriptor.string(), "mass_kg",
+                       "missing descriptor for " + mesh.filename().string() +
+                           ": write {\"mass_kg\": <kg in (0, 5]>} (optional: friction, scale, upright_axis)");
+    json j = ReadJsonFile(descriptor.string());
+    if (j.is_object() && !j.contains("mesh")) j["mesh"] = mesh.filename().string();
+    catalog.train.push_back(ParseObjectDescriptor(j, descriptor.string(), "", mesh.parent_path().string(),
+                                                  mesh.stem().string()));
+  }
+  catalog.eval = catalog.train;
+  return catalog;
 }
 
 }  // namespace twinpick::twin

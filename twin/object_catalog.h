@@ -39,4 +39,11 @@ TriangleMesh LoadObjectMesh(const ObjectDescriptor& descriptor);
 // Read a single-object descriptor JSON {mesh, scale, mass_kg, friction, upright_axis}.
 ObjectDescriptor LoadObjectDescriptor(const std::string& path);
 
+// The objects of a `--objects` argument: "" = the shipped catalog (assets/objects/catalog.json);
+// a JSON file = an object catalog; a folder = every OBJ/STL/PLY mesh in it, each with a descriptor
+// `<stem>.json` beside it giving at least mass_kg (the mesh field may be omitted there; it
+// defaults to the mesh beside it), all of them in both the train and the eval list. Throws
+// InputError naming the argument, the file and the field (`flag` is the option's name).
+ObjectCatalog LoadObjectsArgument(const std::string& path, const std::string& flag = "--objects");
+
 }  // namespace twinpick::twin

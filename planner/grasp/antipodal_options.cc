@@ -34,6 +34,7 @@ bool GripperGeometry::IsValid(std::string* why) const {
 bool AntipodalOptions::IsValid(std::string* why) const {
   if (!InRange(num_surface_samples, 1, 1e7, "num_surface_samples", why)) return false;
   if (!InRange(approach_angles, 1, 3600, "approach_angles", why)) return false;
+  if (!InRange(max_pad_offset_m, 0.0, 0.012, "max_pad_offset_m", why)) return false;
   if (!InRange(friction_coefficient, 1e-6, 10.0, "friction_coefficient", why)) return false;
   if (!InRange(table_z_m, -1e3, 1e3, "table_z_m", why)) return false;
   if (!InRange(table_clearance_m, 0.0, 1.0, "table_clearance_m", why)) return false;

@@ -118,11 +118,15 @@ std::vector<GraspCandidate> SampleAntipodalGrasps(const MeshW& mesh, const Eigen
       X_WH.linear().col(0) = y_W.cross(z_W);
       X_WH.linear().col(1) = y_W;
       X_WH.linear().col(2) = z_W;
-      X_WH.translation() = centre_W;
-
-      // Feasibility: above the table, no finger or palm inside the object.
-      if (LowestCornerZ(table_boxes, X_WH) < min_box_z) continue;
-      if (HandBoxesHitMesh(bvh, collision_boxes, X_WH, &box_scratch)) continue;
+      // Feasibility: above the table, no finger or palm inside the object; the hand backed out
+      // toward the fingertips' contact in 5 mm steps while it reaches the table.
+      bool feasible = false;
+      for (double offset = 0.0; offset <= options.max_pad_offset_m + 1e-9 && !feasible; offset += 0.005) {
+        X_WH.translation() = centre_W - offset * z_W;
+        if (LowestCornerZ(table_boxes, X_WH) < min_box_z) continue;
+        feasible = !HandBoxesHitMesh(bvh, collision_boxes, X_WH, &box_scratch);
+      }
+      if (!feasible) continue;
 
       // Score terms.
       GraspCandidate c;

@@ -54,6 +54,10 @@ struct AntipodalOptions {
   double com_scale_m = 0.10;        // COM distance at which the COM term reaches 0
   double dedup_distance_m = 0.004;  // candidates closer than this ...
   double dedup_angle_rad = 0.1745;  // ... and turned by less than this (10 deg) are merged
+  // Low objects (issue 12): when the hand at the contact centre reaches the table, back it out
+  // along -z in 5 mm steps up to this, so the contacts sit toward the fingertips (0..0.012 m;
+  // 0 = the contact centre only). The first feasible offset is kept.
+  double max_pad_offset_m = 0.0;
   GraspScoreWeights weights;
   bool IsValid(std::string* why) const;
 };

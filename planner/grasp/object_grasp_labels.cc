@@ -117,6 +117,7 @@ ObjectGraspLabels ComputeObjectGraspLabels(const twin::ObjectDescriptor& object,
   sampler.table_z_m = table_z_m;
   sampler.seed = ObjectSeed(seed, object.name);
   sampler.max_candidates = std::max(96, options.num_candidates);
+  sampler.max_pad_offset_m = 0.010;  // low objects: contacts toward the fingertips (issue 12)
   const std::vector<GraspCandidate> all = SampleAntipodalGrasps(mesh_U, MeshCentroid(mesh_U), GripperGeometry{}, sampler);
   std::vector<const GraspCandidate*> chosen;
   const int n = std::min<int>(options.num_candidates, static_cast<int>(all.size()));

@@ -32,7 +32,42 @@ TorchGraspNetworks::TorchGraspNetworks(GraspModel model, ModelInfo info) : model
   RefreshEigenMlp();
 }
 
-void TorchGraspNetworks::RefreshEigenMlp() { mlp_ = ExportMlp(model_->diffusion); }
+void TorchGraspNetworks::RefreshEigenMlp() {
+  mlp_ = ExportMlp(model_->diffusion);
+  critic_ = ExportCritic(model_->critic);
+}
+
+void HeadFeaturesAt(const DetectorVolumes& volumes, int voxel, float* out7) {
+  std::fill(out7, out7 + kCriticHeadFeatures, 0.0f);
+  if (voxel < 0 || static_cast<size_t>(voxel) >= volumes.validness.size()) return;
+  out7[0] = volumes.validness[voxel];
+  out7[1] = volumes.grs_N[voxel] / static_cast<float>(kGrsScale_N);
+  for (int c = 0; c < 4; ++c) out7[2 + c] = volumes.quat_wxyz[4 * voxel + c];
+  out7[6] = volumes.width_m[voxel] / static_cast<float>(kWidthScale_m);
+}
+
+std::vector<float> TorchGraspNetworks::PoseValidness(const DetectorVolumes& volumes,
+                                                     const std::vector<Eigen::Isometry3d>& X_WH) const {
+  if (!info_.pose_critic) throw twin::InputError("PoseValidness", "pose_critic", "these weights hold no trained pose critic");
+  const size_t n3 = static_cast<size_t>(volumes.side) * volumes.side * volumes.side;
+  if (volumes.scene_tsdf.size() != n3 || volumes.target_tsdf.size() != n3)
+    throw twin::InputError("PoseValidness", "volumes.scene_tsdf", "volumes must come from Detect (input grids kept)");
+  const CriticGrids grids{volumes.scene_tsdf.data(), volumes.target_tsdf.data(), volumes.origin_W_m, volumes.voxel_m,
+                          volumes.side};
+  // Features per pose (one column each), then the Eigen MLP and the sigmoid.
+  Eigen::MatrixXf features(kCriticInputSize, static_cast<Eigen::Index>(X_WH.size()));
+  const Eigen::Vector3d centre = volumes.Centre_W();
+  for (size_t i = 0; i < X_WH.size(); ++i) {
+    float heads[kCriticHeadFeatures];
+    HeadFeaturesAt(volumes, VoxelIndexAt(grids, X_WH[i].translation()), heads);
+    CriticFeatures(grids, heads, X_WH[i], centre, features.col(static_cast<Eigen::Index>(i)).data());
+  }
+  std::vector<float> p(X_WH.size());
+  if (X_WH.empty()) return p;
+  const Eigen::VectorXf logits = critic_.Logits(features);
+  for (size_t i = 0; i < p.size(); ++i) p[i] = 1.0f / (1.0f + std::exp(-logits[static_cast<Eigen::Index>(i)]));
+  return p;
+}
 
 void DecodeHeads(const torch::Tensor& logits40, const torch::Tensor& embedding, DetectorVolumes* out) {
   // logits40: [7, n] contiguous float; per voxel: sigmoid, scaled GRS, normalised quaternion, width.
@@ -70,6 +105,8 @@ DetectorVolumes TorchGraspNetworks::Detect(const perception::TsdfGrid& scene, co
   out.origin_W_m = scene.origin_W_m;
   out.voxel_m = scene.voxel_m;
   DecodeHeads(logits40[0].reshape({kHeadChannels, -1}), raw.embedding[0], &out);
+  out.scene_tsdf = scene.values;
+  out.target_tsdf = target.values;
   return out;
 }
 

@@ -37,6 +37,7 @@ struct DetectorVolumes {
   std::vector<float> quat_wxyz;       // 4 per voxel: unit quaternion of R_WH
   std::vector<float> width_m;         // opening [m]
   std::vector<float> scene_embedding; // kSceneEmbeddingSize
+  std::vector<float> scene_tsdf, target_tsdf;  // the input volumes (side^3 each; the pose critic probes them)
   Eigen::Vector3d Centre_W() const { return origin_W_m + Eigen::Vector3d::Constant(0.5 * side * voxel_m); }
 };
 
@@ -48,6 +49,7 @@ struct ModelInfo {
   int epochs = 0;
   std::int64_t training_samples = 0;
   std::string dataset;                // dataset card's id
+  bool pose_critic = false;           // the file holds a trained pose critic (issue 12; pose_critic.h)
 };
 
 class GraspNetworks {
@@ -73,6 +75,12 @@ class GraspNetworks {
   // Initial poses for the reverse process: the step-K distribution around the volume centre.
   virtual std::vector<Eigen::Isometry3d> SampleInitialPoses(const DetectorVolumes& volumes, int count,
                                                             std::mt19937_64& rng) const = 0;
+
+  // The pose critic's probability that each full hand pose X_WH is a valid grasp (pose_critic.h).
+  // Throws twin::InputError when the weights hold no critic (info().pose_critic false) or the
+  // volumes do not come from Detect.
+  virtual std::vector<float> PoseValidness(const DetectorVolumes& volumes,
+                                           const std::vector<Eigen::Isometry3d>& X_WH) const = 0;
 
   virtual const ModelInfo& info() const = 0;
 };

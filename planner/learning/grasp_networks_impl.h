@@ -18,6 +18,8 @@ class TorchGraspNetworks final : public GraspNetworks {
                                         int k, int grs_bin, std::mt19937_64* noise) const override;
   std::vector<Eigen::Isometry3d> SampleInitialPoses(const DetectorVolumes& volumes, int count,
                                                     std::mt19937_64& rng) const override;
+  std::vector<float> PoseValidness(const DetectorVolumes& volumes,
+                                   const std::vector<Eigen::Isometry3d>& X_WH) const override;
   const ModelInfo& info() const override { return info_; }
 
   // Network-unit displacement predictions (6 per pose) by the Eigen MLP or the LibTorch module.
@@ -31,11 +33,15 @@ class TorchGraspNetworks final : public GraspNetworks {
  private:
   mutable GraspModel model_;
   EigenDiffusionMlp mlp_;
+  EigenCriticMlp critic_;
   ModelInfo info_;
 };
 
 // Decodes the 40^3 head logits [7, 40^3] (batch element taken) into DetectorVolumes fields.
 void DecodeHeads(const torch::Tensor& logits40, const torch::Tensor& embedding, DetectorVolumes* out);
+// The 7 decoded head values at storage index `voxel` of volumes (validness, GRS / 10 N, quaternion,
+// width / 0.085 m): the critic's head features; zeros for voxel -1.
+void HeadFeaturesAt(const DetectorVolumes& volumes, int voxel, float* out7);
 // The conditioning vector [bin one-hot 3 | scene 128]; bin < 0 or conditioning off: zeros.
 Eigen::VectorXf ConditionVector(const DetectorVolumes& volumes, int grs_bin, bool bin_conditioning);
 

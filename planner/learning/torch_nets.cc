@@ -124,9 +124,25 @@ torch::Tensor DiffusionMlpImpl::forward(const torch::Tensor& input) {
   return layers.back()->forward(h);
 }
 
+PoseCriticImpl::PoseCriticImpl() {
+  int in = kCriticInputSize;
+  for (int i = 0; i + 1 < kCriticLayers; ++i) {
+    layers.push_back(register_module("lin" + std::to_string(i), torch::nn::Linear(in, kCriticHidden)));
+    in = kCriticHidden;
+  }
+  layers.push_back(register_module("lin" + std::to_string(kCriticLayers - 1), torch::nn::Linear(in, 1)));
+}
+
+torch::Tensor PoseCriticImpl::forward(const torch::Tensor& features) {
+  torch::Tensor h = features;
+  for (size_t i = 0; i + 1 < layers.size(); ++i) h = torch::silu(layers[i]->forward(h));
+  return layers.back()->forward(h).squeeze(1);
+}
+
 GraspModelImpl::GraspModelImpl() {
   detector = register_module("detector", DetectorNet());
   diffusion = register_module("diffusion", DiffusionMlp());
+  critic = register_module("critic", PoseCritic());
 }
 
 GraspModel MakeModel(std::uint64_t seed) {
@@ -150,6 +166,18 @@ EigenDiffusionMlp ExportMlp(DiffusionMlp& mlp) {
   }
   const torch::Tensor fw = mlp->fourier_w.contiguous();
   out.fourier_w.assign(fw.data_ptr<float>(), fw.data_ptr<float>() + fw.numel());
+  return out;
+}
+
+EigenCriticMlp ExportCritic(PoseCritic& critic) {
+  EigenCriticMlp out;
+  torch::NoGradGuard no_grad;
+  for (auto& layer : critic->layers) {
+    const torch::Tensor w = layer->weight.detach().contiguous().to(torch::kFloat);
+    const torch::Tensor b = layer->bias.detach().contiguous().to(torch::kFloat);
+    out.weights.push_back(Eigen::Map<const MatrixXfR>(w.data_ptr<float>(), w.size(0), w.size(1)));
+    out.biases.push_back(Eigen::Map<const Eigen::VectorXf>(b.data_ptr<float>(), b.size(0)));
+  }
   return out;
 }
 

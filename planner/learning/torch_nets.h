@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "planner/learning/eigen_mlp.h"
+#include "planner/learning/pose_critic.h"
 
 namespace twinpick::planner::learning::internal {
 
@@ -63,11 +64,21 @@ class DiffusionMlpImpl : public torch::nn::Module {
 };
 TORCH_MODULE(DiffusionMlp);
 
+// The pose critic (pose_critic.h): kCriticInputSize -> 128 -> 128 -> 1 logit, SiLU.
+class PoseCriticImpl : public torch::nn::Module {
+ public:
+  PoseCriticImpl();
+  torch::Tensor forward(const torch::Tensor& features);   // [N, 68] -> [N]
+  std::vector<torch::nn::Linear> layers;
+};
+TORCH_MODULE(PoseCritic);
+
 class GraspModelImpl : public torch::nn::Module {
  public:
   GraspModelImpl();
   DetectorNet detector{nullptr};
   DiffusionMlp diffusion{nullptr};
+  PoseCritic critic{nullptr};
 };
 TORCH_MODULE(GraspModel);
 
@@ -75,6 +86,7 @@ TORCH_MODULE(GraspModel);
 GraspModel MakeModel(std::uint64_t seed);
 // The MLP's weights as Eigen matrices.
 EigenDiffusionMlp ExportMlp(DiffusionMlp& mlp);
+EigenCriticMlp ExportCritic(PoseCritic& critic);
 // Diffusion inputs for the torch MLP: poses [N, 27], k per row, condition [N, 131] -> [N, 190].
 torch::Tensor DiffusionInput(const torch::Tensor& poses, const std::vector<int>& k, const torch::Tensor& fourier_w,
                              const torch::Tensor& condition);

@@ -1,6 +1,7 @@
 // The training loop on LibTorch: loss, Adam, validation, progress, checkpoints, resume, weights.
 #include "planner/learning/trainer.h"
 
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -15,6 +16,7 @@
 
 #include "planner/learning/diffusion_process.h"
 #include "planner/learning/grasp_networks_impl.h"
+#include "planner/learning/pose_critic.h"
 #include "planner/learning/weights_file.h"
 #include "twin/atomic_file.h"
 #include "twin/input_error.h"
@@ -43,6 +45,80 @@ void MirrorQuat(const float* q, float* out) {
   out[3] = q[0];
 }
 
+// A uniformly random rotation (normalised 4D Gaussian).
+Eigen::Matrix3d RandomRotation(std::mt19937_64& rng) {
+  std::normal_distribution<double> n01(0.0, 1.0);
+  Eigen::Quaterniond q(n01(rng), n01(rng), n01(rng), n01(rng));
+  if (q.norm() < 1e-9) q = Eigen::Quaterniond::Identity();
+  return q.normalized().toRotationMatrix();
+}
+
+// Pose-critic examples of one scene: valid label grasps (1) against hard negatives (0): the twin's
+// invalid label grasps, valid grasps backed out 5-8 cm along -z (empty hand) or slid 45-60 mm
+// along the closing axis (the object outside the opening), random poses at negative points.
+void CriticExamples(const TrainingScene& s, std::mt19937_64& rng, std::vector<Eigen::Isometry3d>* poses,
+                    std::vector<float>* labels) {
+  constexpr int kPositives = 12, kInvalid = 6, kShifted = 3, kRandom = 3;
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  auto pick = [&](size_t n) { return std::uniform_int_distribution<size_t>(0, n - 1)(rng); };
+  for (int i = 0; i < kPositives && !s.poses.empty(); ++i) {
+    poses->push_back(s.poses[pick(s.poses.size())].X_WH);
+    labels->push_back(1.0f);
+  }
+  for (int i = 0; i < kInvalid && !s.invalid_poses.empty(); ++i) {
+    poses->push_back(s.invalid_poses[pick(s.invalid_poses.size())]);
+    labels->push_back(0.0f);
+  }
+  for (int i = 0; i < kShifted && !s.poses.empty(); ++i) {
+    Eigen::Isometry3d X = s.poses[pick(s.poses.size())].X_WH;
+    const Eigen::Vector3d axis = X.linear().col(i % 2 == 0 ? 2 : 1);
+    const double d = i % 2 == 0 ? -(0.05 + 0.03 * u01(rng)) : (u01(rng) < 0.5 ? -1 : 1) * (0.045 + 0.015 * u01(rng));
+    X.translation() += d * axis;
+    poses->push_back(X);
+    labels->push_back(0.0f);
+  }
+  for (int i = 0; i < kRandom && !s.negative_points_W_m.empty(); ++i) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = RandomRotation(rng);
+    X.translation() = s.negative_points_W_m[pick(s.negative_points_W_m.size())];
+    poses->push_back(X);
+    labels->push_back(0.0f);
+  }
+}
+
+// The critic's input rows for a batch: features from the scene's volumes and the detector's heads
+// (logits40 [B, 7, n], detached: the critic does not train the encoder).
+torch::Tensor CriticInput(const std::vector<const TrainingScene*>& batch, const torch::Tensor& logits40,
+                          const std::vector<std::vector<Eigen::Isometry3d>>& poses) {
+  const torch::Tensor l = logits40.detach().contiguous();
+  const auto acc = l.accessor<float, 3>();
+  int64_t rows = 0;
+  for (const auto& p : poses) rows += static_cast<int64_t>(p.size());
+  torch::Tensor x = torch::empty({rows, kCriticInputSize});
+  float* out = x.data_ptr<float>();
+  for (size_t b = 0; b < batch.size(); ++b) {
+    const TrainingScene& s = *batch[b];
+    const CriticGrids grids{s.scene.data(), s.target.data(), s.origin_W_m, s.voxel_m, perception::kTsdfSide};
+    for (const Eigen::Isometry3d& X : poses[b]) {
+      // The heads decoded as DecodeHeads does (validness, GRS / 10 N, unit quaternion, width / 0.085 m).
+      float heads[kCriticHeadFeatures] = {0, 0, 0, 0, 0, 0, 0};
+      const int v = VoxelIndexAt(grids, X.translation());
+      if (v >= 0) {
+        heads[0] = 1.0f / (1.0f + std::exp(-acc[b][internal::kHeadValidness][v]));
+        heads[1] = std::max(0.0f, acc[b][internal::kHeadGrs][v]);
+        float n2 = 0.0f;
+        for (int c = 0; c < 4; ++c) n2 += acc[b][internal::kHeadQuat + c][v] * acc[b][internal::kHeadQuat + c][v];
+        const float inv = n2 > 1e-20f ? 1.0f / std::sqrt(n2) : 0.0f;
+        for (int c = 0; c < 4; ++c) heads[2 + c] = n2 > 1e-20f ? acc[b][internal::kHeadQuat + c][v] * inv : (c == 0 ? 1.0f : 0.0f);
+        heads[6] = std::clamp(acc[b][internal::kHeadWidth][v], 0.0f, 1.0f);
+      }
+      CriticFeatures(grids, heads, X, s.Centre_W(), out);
+      out += kCriticInputSize;
+    }
+  }
+  return x;
+}
+
 BatchLoss ComputeLoss(GraspModel& model, const std::vector<const TrainingScene*>& batch, bool joint,
                       bool bin_conditioning, double bin_dropout, int draws, std::mt19937_64& rng) {
   const int64_t B = static_cast<int64_t>(batch.size());
@@ -63,11 +139,23 @@ BatchLoss ComputeLoss(GraspModel& model, const std::vector<const TrainingScene*>
     const torch::Tensor logits40 = internal::UpsampleHeads(out.logits20).reshape({B, internal::kHeadChannels, n});
     std::vector<torch::Tensor> picked;
     std::vector<float> valid, grs, quat, quat_m, width;
+    // Valid labels that share a voxel form one group: the rotation head is scored against the
+    // nearest of them (a voxel holds grasps of several approach angles).
+    std::vector<int64_t> group_of_label;
+    int64_t groups = 0;
     for (int64_t b = 0; b < B; ++b) {
       const auto& labels = batch[b]->voxels;
       if (labels.empty()) continue;
       std::vector<int64_t> idx(labels.size());
+      std::map<int, int64_t> group_of_voxel;
       for (size_t i = 0; i < labels.size(); ++i) {
+        if (labels[i].valid) {
+          const auto [it, inserted] = group_of_voxel.emplace(labels[i].voxel, groups);
+          if (inserted) ++groups;
+          group_of_label.push_back(it->second);
+        } else {
+          group_of_label.push_back(-1);
+        }
         idx[i] = labels[i].voxel;
         valid.push_back(labels[i].valid ? 1.0f : 0.0f);
         grs.push_back(labels[i].grs_N / static_cast<float>(internal::kGrsScale_N));
@@ -102,7 +190,22 @@ BatchLoss ComputeLoss(GraspModel& model, const std::vector<const TrainingScene*>
         const torch::Tensor qt = torch::tensor(quat).view({L, 4}).index_select(0, pos);
         const torch::Tensor qm = torch::tensor(quat_m).view({L, 4}).index_select(0, pos);
         const torch::Tensor e1 = 1 - (q * qt).sum(1).abs(), e2 = 1 - (q * qm).sum(1).abs();
-        const torch::Tensor l_rot = torch::minimum(e1, e2).mean();
+        const torch::Tensor e = torch::minimum(e1, e2);
+        // Per group: the smallest error over its labels (padded with the group's first label).
+        const auto pos_acc = pos.accessor<int64_t, 1>();
+        std::vector<std::vector<int64_t>> members(static_cast<size_t>(groups));
+        for (int64_t j = 0; j < pos.size(0); ++j) members[group_of_label[pos_acc[j]]].push_back(j);
+        size_t kmax = 1;
+        for (const auto& m : members) kmax = std::max(kmax, m.size());
+        std::vector<int64_t> padded;
+        int64_t used = 0;
+        for (const auto& m : members) {
+          if (m.empty()) continue;
+          ++used;
+          for (size_t k = 0; k < kmax; ++k) padded.push_back(k < m.size() ? m[k] : m[0]);
+        }
+        const torch::Tensor l_rot =
+            e.index_select(0, torch::tensor(padded, torch::kLong)).view({used, static_cast<int64_t>(kmax)}).amin(1).mean();
         const torch::Tensor l_width = torch::mse_loss(lp.select(1, internal::kHeadWidth),
                                                       torch::tensor(width).index_select(0, pos));
         total = total + l_grs + l_rot + l_width;
@@ -110,6 +213,26 @@ BatchLoss ComputeLoss(GraspModel& model, const std::vector<const TrainingScene*>
         loss.terms.rotation = l_rot.item<double>();
         loss.terms.width = l_width.item<double>();
       }
+    }
+  }
+
+  // Pose critic: hard negatives against valid grasps, balanced BCE (joint training only).
+  if (joint) {
+    const torch::Tensor logits40 = internal::UpsampleHeads(out.logits20.detach()).reshape({B, internal::kHeadChannels, n});
+    std::vector<std::vector<Eigen::Isometry3d>> poses(static_cast<size_t>(B));
+    std::vector<float> labels;
+    for (int64_t b = 0; b < B; ++b) CriticExamples(*batch[b], rng, &poses[b], &labels);
+    if (!labels.empty()) {
+      const torch::Tensor y = torch::tensor(labels);
+      const torch::Tensor logit = model->critic->forward(CriticInput(batch, logits40, poses));
+      const torch::Tensor bce = torch::binary_cross_entropy_with_logits(logit, y, {}, {}, at::Reduction::None);
+      const double npos = y.sum().item<double>(), nneg = static_cast<double>(labels.size()) - npos;
+      torch::Tensor w = torch::zeros({static_cast<int64_t>(labels.size())});
+      if (npos > 0) w = w + y * (nneg > 0 ? 0.5 / npos : 1.0 / npos);
+      if (nneg > 0) w = w + (1 - y) * (npos > 0 ? 0.5 / nneg : 1.0 / nneg);
+      const torch::Tensor l_critic = (w * bce).sum();
+      total = total + l_critic;
+      loss.terms.critic = l_critic.item<double>();
     }
   }
 
@@ -155,6 +278,7 @@ BatchLoss ComputeLoss(GraspModel& model, const std::vector<const TrainingScene*>
 
 void Accumulate(LossTerms& sum, const LossTerms& t, double w) {
   sum.validness += w * t.validness;
+  sum.critic += w * t.critic;
   sum.grs += w * t.grs;
   sum.rotation += w * t.rotation;
   sum.width += w * t.width;
@@ -188,8 +312,8 @@ std::string TermsText(const LossTerms& t, bool joint) {
   std::ostringstream s;
   s << std::fixed << std::setprecision(4) << "loss " << t.total;
   if (joint)
-    s << " (valid " << t.validness << " grs " << t.grs << " rot " << t.rotation << " width " << t.width << " diff "
-      << t.diffusion << ")";
+    s << " (valid " << t.validness << " grs " << t.grs << " rot " << t.rotation << " width " << t.width << " critic "
+      << t.critic << " diff " << t.diffusion << ")";
   else
     s << " (diff " << t.diffusion << ")";
   return s.str();
@@ -231,7 +355,7 @@ std::string HistoryText(const std::vector<EpochRecord>& h) {
     s << e.epoch << " " << e.wall_s;
     for (const LossTerms* t : {&e.train, &e.val})
       s << " " << t->validness << " " << t->grs << " " << t->rotation << " " << t->width << " " << t->diffusion << " "
-        << t->total;
+        << t->total << " " << t->critic;
     s << "\n";
   }
   return s.str();
@@ -242,7 +366,8 @@ std::vector<EpochRecord> ParseHistory(const std::string& text) {
     std::istringstream s(line);
     EpochRecord e;
     s >> e.epoch >> e.wall_s;
-    for (LossTerms* t : {&e.train, &e.val}) s >> t->validness >> t->grs >> t->rotation >> t->width >> t->diffusion >> t->total;
+    for (LossTerms* t : {&e.train, &e.val})
+      s >> t->validness >> t->grs >> t->rotation >> t->width >> t->diffusion >> t->total >> t->critic;
     h.push_back(e);
   }
   return h;
@@ -465,6 +590,7 @@ TrainResult Train(const std::vector<TrainingScene>& scenes, const TrainOptions& 
   info.epochs = opt.epochs;
   info.training_samples = static_cast<std::int64_t>(train.size());
   info.dataset = opt.dataset_id;
+  info.pose_critic = opt.joint;  // the critic is trained with the detector losses only
   model->eval();
   internal::TorchGraspNetworks nets(model, info);
   SaveGraspNetworks(nets, info, opt.out_path);

@@ -39,6 +39,7 @@ struct TrainOptions {
 
 struct LossTerms {
   double validness = 0, grs = 0, rotation = 0, width = 0, diffusion = 0, total = 0;
+  double critic = 0;  // pose critic BCE (issue 12)
 };
 
 struct EpochRecord {

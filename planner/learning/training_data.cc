@@ -70,6 +70,8 @@ TrainingScene MakeTrainingScene(const grasp::GraspSample& sample, const std::str
       pose.X_WH = g.X_WH;
       pose.grs_bin = GrsBinOf(g.grs_N);
       out.poses.push_back(pose);
+    } else {
+      out.invalid_poses.push_back(g.X_WH);
     }
     out.voxels.push_back(label);
   }
@@ -79,6 +81,7 @@ TrainingScene MakeTrainingScene(const grasp::GraspSample& sample, const std::str
     VoxelLabel label;
     label.voxel = v;
     out.voxels.push_back(label);
+    out.negative_points_W_m.push_back(p);
   }
   return out;
 }

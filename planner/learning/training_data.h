@@ -33,6 +33,8 @@ struct TrainingScene {
   std::vector<float> scene, target;      // 40^3 each
   std::vector<VoxelLabel> voxels;
   std::vector<PoseLabel> poses;
+  std::vector<Eigen::Isometry3d> invalid_poses;     // the twin's invalid label grasps (pose critic negatives)
+  std::vector<Eigen::Vector3d> negative_points_W_m;  // voxel centres with no valid grasp near
   Eigen::Vector3d Centre_W() const;
   int HighestBin() const;                // of the valid poses; -1 when none
 };

@@ -24,6 +24,19 @@ struct ValidationFigures {
   double sample_rotation_error_deg = 0;  // mean rotation error to that nearest grasp
   double sample_within_2cm_30deg = 0;    // share within 2 cm and 30 deg of some valid grasp
   double detect_ms = 0, sample_ms = 0;   // mean wall time per scene
+  // Issue 12: the rotation head against the nearest valid label of the same voxel (a voxel holds
+  // grasps of several approach angles; the per-label figure above averages them apart).
+  double rotation_error_voxel_nearest_deg = 0;
+  // The pose critic (when the weights hold one) on the scenes' label grasps, threshold 0.5:
+  // valid grasps against the twin's invalid ones (colliding, not held, too weak).
+  bool has_critic = false;
+  std::int64_t critic_examples = 0;
+  double critic_precision = 0, critic_recall = 0, critic_accuracy = 0;
+  // The two masks on the reverse-process samples, "good" = within 2 cm and 30 deg of a valid grasp:
+  // share passed, and precision / recall of passing for good samples.
+  double sample_good = 0;                // share of samples that are good
+  double sample_validness_pass = 0, sample_validness_precision = 0, sample_validness_recall = 0;
+  double sample_critic_pass = 0, sample_critic_precision = 0, sample_critic_recall = 0;
 };
 
 // samples_per_scene poses per scene, conditioned on the scene's highest valid bin (or -1 without

@@ -42,6 +42,7 @@ void Write(const GraspNetworks& nets, const ModelInfo& info, const std::string& 
   archive.write("info.epochs", c10::IValue(static_cast<int64_t>(info.epochs)));
   archive.write("info.training_samples", c10::IValue(static_cast<int64_t>(info.training_samples)));
   archive.write("info.dataset", c10::IValue(info.dataset));
+  archive.write("info.pose_critic", c10::IValue(info.pose_critic));
   torch::NoGradGuard no_grad;
   for (auto& [name, tensor] : NamedTensors(impl->model())) {
     if (name == defect.omit_tensor) continue;
@@ -127,6 +128,9 @@ std::unique_ptr<GraspNetworks> GraspNetworks::Load(const std::string& path) {
   internal::SetDefaultTorchThreadsOnce();
   GraspModel model = internal::MakeModel(0);
   torch::NoGradGuard no_grad;
+  // The pose critic (issue 12) is optional: files written before it hold none of its tensors.
+  int critic_found = 0, critic_missing = 0;
+  std::string first_missing_critic;
   for (auto& [name, tensor] : NamedTensors(model)) {
     torch::Tensor stored;
     bool found = false;
@@ -135,10 +139,24 @@ std::unique_ptr<GraspNetworks> GraspNetworks::Load(const std::string& path) {
     } catch (const c10::Error&) {
       found = false;
     }
+    const bool critic = name.rfind("critic.", 0) == 0;
+    if (critic && !found) {
+      if (first_missing_critic.empty()) first_missing_critic = name;
+      ++critic_missing;
+      continue;
+    }
+    if (critic) ++critic_found;
     if (!found) throw twin::InputError(path, name, "tensor missing");
     if (stored.sizes() != tensor.sizes())
       throw twin::InputError(path, name, "shape " + ShapeText(stored.sizes()) + ", expected " + ShapeText(tensor.sizes()));
     tensor.copy_(stored.to(tensor.dtype()));
+  }
+  if (critic_found > 0 && critic_missing > 0) throw twin::InputError(path, first_missing_critic, "tensor missing");
+  info.pose_critic = critic_found > 0;
+  if (info.pose_critic) {
+    c10::IValue trained;
+    // A critic written but never trained (diffusion-only ablation) is not used.
+    if (archive.try_read("info.pose_critic", trained) && trained.isBool()) info.pose_critic = trained.toBool();
   }
   return std::make_unique<internal::TorchGraspNetworks>(std::move(model), info);
 }

@@ -130,7 +130,7 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
 
     // Selection: converged, validness mask at the pick TCP voxel, GRS sort.
     t0 = Clock::now();
-    std::vector<PlanCandidate> survivors;
+    std::vector<PlanCandidate> converged;
     for (size_t i = 0; i < problems.size(); ++i) {
       PlanCandidate c;
       c.configs = problems[i].Configurations();
@@ -144,7 +144,22 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
       c.grs_bin = bin;
       c.place_index = place.index;
       if (o.ablations.validness_mask && (!s.inside || s.validness < o.validness_threshold)) continue;
-      survivors.push_back(c);
+      converged.push_back(c);
+    }
+    // The pose critic on the whole pick pose (weights that hold one), in one batch.
+    std::vector<PlanCandidate> survivors;
+    const bool use_critic = o.ablations.validness_mask && o.ablations.pose_critic && request.networks != nullptr &&
+                            request.networks->info().pose_critic;
+    if (use_critic && !converged.empty()) {
+      std::vector<Eigen::Isometry3d> X;
+      for (const PlanCandidate& c : converged) X.push_back(c.X_WH_pick);
+      const std::vector<float> p = request.networks->PoseValidness(*volumes, X);
+      for (size_t i = 0; i < converged.size(); ++i) {
+        converged[i].pose_validness = p[i];
+        if (p[i] >= o.critic_threshold) survivors.push_back(converged[i]);
+      }
+    } else {
+      survivors = std::move(converged);
     }
     if (o.ablations.grs_sorting)
       std::stable_sort(survivors.begin(), survivors.end(),

@@ -53,6 +53,7 @@ struct PlaceTarget {
 struct PlannerAblations {
   bool grs_sorting = true;       // false: survivors in the batch's order
   bool validness_mask = true;    // false: no candidate is dropped by the validness volume
+  bool pose_critic = true;       // false: the pose critic (weights that hold one) is not applied
   bool bin_conditioning = true;  // false: one pass with grs_bin = -1 (no bin)
 };
 
@@ -68,6 +69,7 @@ struct PlannerOptions {
   int denoising_steps = learning::kDiffusionSteps;  // K (the network's schedule: <= kDiffusionSteps)
   int polish_iterations = 60;        // coupled QP steps after denoising, pick held, to converge the couplings
   double validness_threshold = 0.5;  // validness at the pick TCP voxel needed to survive
+  double critic_threshold = 0.5;     // pose critic probability of the pick pose needed to survive
   bool stochastic = true;            // add the process noise (DenoisingTwists with a generator)
   int max_motion_attempts = 8;       // survivors tried with the dense motion per bin
   // baseline
@@ -121,6 +123,7 @@ struct PlanCandidate {
   Eigen::Isometry3d X_WH_pick = Eigen::Isometry3d::Identity();
   double width_m = 0.0;      // baseline: the detector's opening; diffusion: 0 (not predicted)
   double validness = 0.0;    // at the pick TCP voxel
+  double pose_validness = -1.0;  // the pose critic's probability of the pick pose (-1: no critic)
   double grs_N = 0.0;        // at the pick TCP voxel
   int grs_bin = -1;          // bin the candidate was denoised with (-1: none)
   int place_index = 0;       // kDiscretePoses: which pose

@@ -206,7 +206,7 @@ TEST(EvaluationConfig, ShardsAndFlagsAreChecked) {
       {[](app::EvaluationConfig& x) { x.no_valid_mask = true; }, "--no-valid-mask"},
       {[](app::EvaluationConfig& x) { x.no_bin_conditioning = true; }, "--no-bin-conditioning"},
       {[](app::EvaluationConfig& x) { x.weights = "/nonexistent.pt"; }, "--weights"},
-      {[](app::EvaluationConfig& x) { x.catalog = "/nonexistent_catalog.json"; }, "--catalog"},
+      {[](app::EvaluationConfig& x) { x.catalog = "/nonexistent_catalog.json"; }, "--objects"},
       {[](app::EvaluationConfig& x) { x.out_dir.clear(); }, "--out"}};
   for (const auto& [change, flag] : bad) {
     app::EvaluationConfig x = c;

@@ -164,7 +164,9 @@ TEST(GraspEvalCommand, BadFlagsExitTwo) {
       {"grasp-eval --detector vgn --scenes 1 --untrained-seed 1 " + out, "--detector"},
       {"grasp-eval --detector ff --scenes 0 --untrained-seed 1 " + out, "--scenes"},
       {"grasp-eval --detector diffusion --scenes 1 --samples 0 --untrained-seed 1 " + out, "--samples"},
-      {"grasp-eval --scenes 1 " + out, "--detector"}};
+      {"grasp-eval --scenes 1 " + out, "--detector"},
+      {"grasp-eval --detector diffusion --scenes 1 --mask-stats 65 --untrained-seed 1 " + out, "--mask-stats"},
+      {"grasp-eval --detector ff --scenes 1 --objects /nonexistent/objects --untrained-seed 1 " + out, "/nonexistent/objects"}};
   for (const auto& [args, flag] : cases) {
     const auto r = testing::RunTwinpick(args);
     EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
@@ -256,6 +258,35 @@ TEST(GraspEvalCommand, OneSceneWithUntrainedNetworksBothDetectorsAndResume) {
                                           (dir / "diff").string());
   EXPECT_EQ(other.exit_code, 2) << other.output;
   EXPECT_NE(other.output.find("seed"), std::string::npos) << other.output;
+}
+
+TEST(GraspEvalCommand, OwnObjectsAndMaskStatistics) {
+  SKIP_WITHOUT_EGL();
+  // The wide set's held-out shapes; 3 unmasked samples tried in the floating hand per scene.
+  const fs::path dir = TempDir("grasp_eval_masks");
+  const std::string objects = twin::AssetsDir() + "/objects/wide/catalog.json";
+  const auto r = testing::RunTwinpick("grasp-eval --detector diffusion --scenes 1 --seed 5 --samples 8 --mask-stats 3 "
+                                      "--untrained-seed 1 --objects " + objects + " --out " + (dir / "diff").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream in(dir / "diff" / "results.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  const auto& t = j["trials"][0];
+  EXPECT_EQ(t["target_name"].get<std::string>().rfind("w_eval_", 0), 0u) << t["target_name"];
+  ASSERT_EQ(t["mask_samples"].size(), 3u);
+  int lifted = 0, passed = 0;
+  for (const auto& m : t["mask_samples"]) {
+    EXPECT_EQ(m["critic"].get<double>(), -1.0);  // untrained networks hold no critic
+    lifted += m["success"].get<bool>();
+    passed += m["validness_pass"].get<bool>();
+  }
+  const auto& stats = j["summary"]["mask_stats"];
+  EXPECT_EQ(stats["tried"], 3);
+  EXPECT_EQ(stats["successes"], lifted);
+  EXPECT_EQ(stats["validness_pass"], passed);
+  EXPECT_EQ(stats["critic_pass"], 0);
+  std::ifstream md_in(dir / "diff" / "results.md");
+  const std::string md((std::istreambuf_iterator<char>(md_in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(md.find("| pose critic |"), std::string::npos) << md;
 }
 
 }  // namespace

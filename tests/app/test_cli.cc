@@ -253,5 +253,34 @@ TEST_F(CliTest, SceneCommandWritesImagesAndRejectsBadScenario) {
   EXPECT_FALSE(fs::exists(out_bad));
 }
 
+TEST_F(CliTest, SceneFromAFolderOfOwnMeshes) {
+  // Two user meshes with their masses: the scene is made of them; one without a descriptor is refused.
+  const fs::path objects = dir_ / "own_objects";
+  fs::create_directories(objects);
+  const auto write = [](const fs::path& p, const std::string& text) { std::ofstream(p) << text; };
+  const std::string cube = "v -0.025 -0.025 0\nv 0.025 -0.025 0\nv 0.025 0.025 0\nv -0.025 0.025 0\n"
+                           "v -0.025 -0.025 0.09\nv 0.025 -0.025 0.09\nv 0.025 0.025 0.09\nv -0.025 0.025 0.09\n"
+                           "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\n"
+                           "f 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n";
+  write(objects / "block_a.obj", cube);
+  write(objects / "block_a.json", R"({"mass_kg": 0.25})");
+  write(objects / "block_b.obj", cube);
+  write(objects / "block_b.json", R"({"mass_kg": 0.4, "friction": 0.6})");
+  const fs::path out = dir_ / "own_scene";
+  const RunResult r = RunTwinpick("scene --scenario 1 --seed 2 --min-objects 2 --max-objects 2 --objects " +
+                                  objects.string() + " --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream in(out / "scene.json");
+  const std::string scene((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(scene.find("block_a"), std::string::npos);
+  EXPECT_NE(scene.find("block_b"), std::string::npos);
+  write(objects / "block_c.obj", cube);
+  const RunResult bad = RunTwinpick("scene --scenario 1 --seed 2 --objects " + objects.string() + " --out " +
+                                    (dir_ / "own_bad").string());
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("block_c.json"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("mass_kg"), std::string::npos) << bad.output;
+}
+
 }  // namespace
 }  // namespace twinpick

@@ -5,12 +5,14 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "tests/learning/blob_grid.h"
 #include "planner/learning/grasp_networks.h"
 #include "planner/learning/network_checks.h"
 #include "planner/learning/trainer.h"
+#include "planner/learning/weights_file.h"
 
 namespace twinpick {
 namespace {
@@ -54,6 +56,22 @@ void BM_LearningDiffusion100StepsBatch8(benchmark::State& state) {
   learning::SetNetworkThreads(2);
 }
 BENCHMARK(BM_LearningDiffusion100StepsBatch8)->Args({0, 1})->Args({1, 1})->Args({1, 2})->Unit(benchmark::kMillisecond);
+
+// The pose critic (issue 12) on 8 poses: features (34 probes + heads) and the Eigen MLP.
+void BM_LearningPoseCritic8(benchmark::State& state) {
+  const auto untrained = learning::GraspNetworks::CreateUntrained(1);
+  learning::ModelInfo info;
+  info.pose_critic = true;  // initialised weights, marked as holding a critic
+  const std::string path = "/tmp/twinpick_bench_critic.pt";
+  learning::SaveGraspNetworks(*untrained, info, path);
+  const auto nets = learning::GraspNetworks::Load(path);
+  const learning::DetectorVolumes v = nets->Detect(BlobGrid(false), BlobGrid(true));
+  std::mt19937_64 rng(3);
+  const std::vector<Eigen::Isometry3d> X = nets->SampleInitialPoses(v, 8, rng);
+  for (auto _ : state) benchmark::DoNotOptimize(nets->PoseValidness(v, X));
+  std::remove(path.c_str());
+}
+BENCHMARK(BM_LearningPoseCritic8)->Unit(benchmark::kMicrosecond);
 
 // The full reverse process as the planner's floating-hand path calls it (8 poses).
 void BM_LearningSampleGraspPoses8(benchmark::State& state) {

@@ -7,6 +7,7 @@
 
 #include "grasp_test_meshes.h"
 #include "planner/grasp/antipodal_sampler.h"
+#include "planner/grasp/gripper_boxes.h"
 #include "twin/input_error.h"
 
 namespace twinpick::planner::grasp {
@@ -154,6 +155,29 @@ TEST(AntipodalSampler, TableClearanceHoldsForALowObject) {
   // Raising the table to the puck's mid-height leaves nothing.
   o.table_z_m = 0.015;
   EXPECT_TRUE(SampleAntipodalGrasps(mesh, testing::VolumeCentroid(mesh), g, o).empty());
+}
+
+TEST(AntipodalSampler, PadOffsetReachesAnObjectLowerThanTheFingertips) {
+  // 20 mm tall: with the TCP on the contact line the fingertips (15 mm past it) reach at most 5 mm,
+  // below the 8 mm clearance; backed out 10 mm, the contacts sit toward the tips and the hand fits.
+  const MeshW mesh = Box({-0.02, -0.02, 0.0}, {0.02, 0.02, 0.02});
+  AntipodalOptions o;
+  EXPECT_TRUE(SampleAntipodalGrasps(mesh, testing::VolumeCentroid(mesh), GripperGeometry{}, o).empty());
+  o.max_pad_offset_m = 0.010;
+  const auto c = SampleAntipodalGrasps(mesh, testing::VolumeCentroid(mesh), GripperGeometry{}, o);
+  ASSERT_FALSE(c.empty());
+  for (const auto& g : c) {
+    // The TCP sits behind the contact line, never past it, and by at most the offset.
+    const Eigen::Vector3d mid = 0.5 * (g.p_contact1_W + g.p_contact2_W);
+    const double back = (mid - g.X_WH.translation()).dot(g.X_WH.linear().col(2));
+    EXPECT_GE(back, 0.005 - 1e-9);
+    EXPECT_LE(back, 0.010 + 1e-9);
+    EXPECT_GE(LowestCornerZ(GripperBoxes(GripperGeometry{}, g.width_m, 0.0), g.X_WH), o.table_clearance_m - 1e-9);
+  }
+  o.max_pad_offset_m = 0.02;
+  std::string why;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("max_pad_offset_m"), std::string::npos);
 }
 
 TEST(AntipodalSampler, MinApproachUpRestrictsToDownwardApproaches) {

@@ -200,7 +200,50 @@ TEST(GraspNetworksFile, LoadErrorsAreInputErrorsWithThePath) {
   d.omit_tensor = "diffusion.lin1.weight";
   SaveGraspNetworksWithDefect(*nets, omitted, d);
   ExpectLoadError(omitted, "diffusion.lin1.weight");
-  for (const auto& p : {garbage, version, shape, omitted}) fs::remove(p);
+  // A file with part of the pose critic is broken; the missing tensor is named.
+  const std::string critic = TempPath("critic.pt");
+  d = WeightsFileDefect{};
+  d.omit_tensor = "critic.lin1.weight";
+  SaveGraspNetworksWithDefect(*nets, critic, d);
+  ExpectLoadError(critic, "critic.lin1.weight");
+  for (const auto& p : {garbage, version, shape, omitted, critic}) fs::remove(p);
+}
+
+TEST(PoseCritic, UntrainedWeightsHoldNoCriticAndSayWhy) {
+  const auto nets = GraspNetworks::CreateUntrained(5);
+  EXPECT_FALSE(nets->info().pose_critic);
+  const DetectorVolumes v = nets->Detect(BlobGrid(false), BlobGrid(true));
+  EXPECT_EQ(v.scene_tsdf.size(), 40u * 40u * 40u);
+  try {
+    nets->PoseValidness(v, SomePoses(v, 2, 1));
+    FAIL() << "PoseValidness ran without a critic";
+  } catch (const twin::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("pose_critic"), std::string::npos) << e.what();
+  }
+}
+
+TEST(PoseCritic, SavedCriticLoadsAndScoresPosesIdentically) {
+  const auto nets = GraspNetworks::CreateUntrained(17);
+  ModelInfo info;
+  info.pose_critic = true;  // the file says its critic is trained (here: initialised)
+  const std::string path = TempPath("critic_roundtrip.pt");
+  SaveGraspNetworks(*nets, info, path);
+  const auto loaded = GraspNetworks::Load(path);
+  ASSERT_TRUE(loaded->info().pose_critic);
+  const DetectorVolumes v = loaded->Detect(BlobGrid(false), BlobGrid(true));
+  const auto X = SomePoses(v, 6, 9);
+  const std::vector<float> p = loaded->PoseValidness(v, X);
+  ASSERT_EQ(p.size(), X.size());
+  for (float x : p) {
+    EXPECT_GT(x, 0.0f);
+    EXPECT_LT(x, 1.0f);
+  }
+  EXPECT_EQ(p, GraspNetworks::Load(path)->PoseValidness(v, X));  // same file, same scores
+  // A pose moved into the blob changes what the critic sees (its probes read the volumes).
+  std::vector<Eigen::Isometry3d> moved = X;
+  moved[0].translation() = v.Centre_W();
+  EXPECT_NE(loaded->PoseValidness(v, moved)[0], p[0]);
+  fs::remove(path);
 }
 
 }  // namespace

@@ -115,6 +115,8 @@ TEST(Training, FewStepsLowerTheLossOnTwoSamples) {
   EXPECT_LT(l1.total, 0.8 * l0.total) << log.str();
   EXPECT_LT(l1.grs + l1.rotation + l1.width, l0.grs + l0.rotation + l0.width);
   EXPECT_LT(l1.diffusion, l0.diffusion);
+  EXPECT_LT(l1.critic, l0.critic);  // valid grasps against backed-out, slid and invalid ones
+  EXPECT_TRUE(after->info().pose_critic);
   EXPECT_EQ(after->info().epochs, 30);
   EXPECT_EQ(after->info().training_samples, 2);
   EXPECT_EQ(after->info().dataset, "synthetic");
@@ -126,6 +128,20 @@ TEST(Training, FewStepsLowerTheLossOnTwoSamples) {
   EXPECT_EQ(f.sampled_poses, 2);
   EXPECT_GE(f.validness_ap, 0.0);
   EXPECT_LE(f.validness_ap, 1.0);
+  // Issue 12 figures: the voxel-nearest rotation error, and the critic scored on the label grasps.
+  EXPECT_GE(f.rotation_error_voxel_nearest_deg, 0.0);
+  EXPECT_LE(f.rotation_error_voxel_nearest_deg, 180.0);
+  EXPECT_TRUE(f.has_critic);
+  EXPECT_EQ(f.critic_examples, 6);
+  EXPECT_GE(f.critic_accuracy, 0.0);
+  EXPECT_LE(f.critic_accuracy, 1.0);
+}
+
+TEST(TrainingData, InvalidGraspsAndNegativePointsAreKeptForTheCritic) {
+  SyntheticData data(1);
+  const TrainingScene& s = data.scenes[0];
+  EXPECT_EQ(s.invalid_poses.size(), 2u);
+  EXPECT_EQ(s.negative_points_W_m.size(), 20u);
 }
 
 TEST(Training, StoppedRunCheckpointsAndResumes) {

@@ -128,9 +128,9 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
     world.collision->SetIgnored(world.target_shape, GraspIgnoredLinks(), false);
     result.timings_s["polish"] += Since(t0);
 
-    // Selection: converged, validness mask at the pick TCP voxel, GRS sort.
+    // Selection: converged, validness mask at the pick TCP voxel, pose critic, GRS sort.
     t0 = Clock::now();
-    std::vector<PlanCandidate> converged;
+    std::vector<PlanCandidate> passed_voxel_mask;  // converged, placed to spec, voxel validness
     for (size_t i = 0; i < problems.size(); ++i) {
       PlanCandidate c;
       c.configs = problems[i].Configurations();
@@ -144,22 +144,22 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
       c.grs_bin = bin;
       c.place_index = place.index;
       if (o.ablations.validness_mask && (!s.inside || s.validness < o.validness_threshold)) continue;
-      converged.push_back(c);
+      passed_voxel_mask.push_back(c);
     }
     // The pose critic on the whole pick pose (weights that hold one), in one batch.
     std::vector<PlanCandidate> survivors;
     const bool use_critic = o.ablations.validness_mask && o.ablations.pose_critic && request.networks != nullptr &&
                             request.networks->info().pose_critic;
-    if (use_critic && !converged.empty()) {
+    if (use_critic && !passed_voxel_mask.empty()) {
       std::vector<Eigen::Isometry3d> X;
-      for (const PlanCandidate& c : converged) X.push_back(c.X_WH_pick);
+      for (const PlanCandidate& c : passed_voxel_mask) X.push_back(c.X_WH_pick);
       const std::vector<float> p = request.networks->PoseValidness(*volumes, X);
-      for (size_t i = 0; i < converged.size(); ++i) {
-        converged[i].pose_validness = p[i];
-        if (p[i] >= o.critic_threshold) survivors.push_back(converged[i]);
+      for (size_t i = 0; i < passed_voxel_mask.size(); ++i) {
+        passed_voxel_mask[i].pose_validness = p[i];
+        if (p[i] >= o.critic_threshold) survivors.push_back(passed_voxel_mask[i]);
       }
     } else {
-      survivors = std::move(converged);
+      survivors = std::move(passed_voxel_mask);
     }
     if (o.ablations.grs_sorting)
       std::stable_sort(survivors.begin(), survivors.end(),
@@ -213,7 +213,11 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
       result.message = last.message;
     } else if (total_converged > 0) {
       result.failure = FailureClass::kInvalidGrasp;
-      result.message = std::to_string(total_converged) + " converged candidate(s), none valid at its pick TCP voxel";
+      result.message = std::to_string(total_converged) +
+                       " converged candidate(s), none valid at its pick TCP voxel" +
+                       (request.networks != nullptr && request.networks->info().pose_critic && o.ablations.pose_critic
+                            ? " and by the pose critic"
+                            : "");
     } else {
       result.failure = FailureClass::kIk;
       result.message = "no candidate's couplings and place converged";

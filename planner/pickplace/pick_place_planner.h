@@ -162,8 +162,12 @@ std::unique_ptr<PickPlacePlanner> MakePickPlacePlanner(const std::string& name);
 // twin::InputError naming the field.
 void ValidateRequest(const PickPlaceRequest& request, bool needs_networks);
 
+// RequestPerception re-centres the TSDF cube on the observed target when the pose estimate's
+// origin lies farther than this from the centre of the target's observed top band (issue 12).
+inline constexpr double kVolumeRecentre_m = 0.02;
+
 // The TSDF input of the request: frames[0] (holes filled, options.fill_depth_holes_px)
-// integrated around the target pose estimate.
+// integrated around the target pose estimate (re-centred on the observed target, see above).
 perception::PerceptionInput RequestPerception(const PickPlaceRequest& request);
 
 // The request's detector volumes: request.volumes when given, else the networks' Detect on the

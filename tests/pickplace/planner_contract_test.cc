@@ -130,5 +130,20 @@ TEST_F(PlannerContractTest, BadRequestsThrowInputError) {
   EXPECT_EQ(ParsePlaceTargetKind("region"), PlaceTargetKind::kRegion);
 }
 
+TEST_F(PlannerContractTest, VolumesFollowTheObservedTargetWhenTheEstimateOriginIsFarFromIt) {
+  // The estimate's origin as given: the cube is centred on it (as in training).
+  PickPlaceRequest req = Request();
+  const perception::PerceptionInput centred = RequestPerception(req);
+  const Eigen::Vector3d origin_as_given = perception::CubeOriginForTarget(req.target.X_WO.translation(),
+                                                                          req.cell->table_top_z_m);
+  EXPECT_TRUE(centred.scene.origin_W_m.isApprox(origin_as_given, 1e-9));
+  // An object whose frame origin lies 6 cm beside it (a scanned mesh): the cube follows the
+  // observed object, so it lands within 2 cm of where the true origin put it.
+  req.target.X_WO.translation() += Eigen::Vector3d(0.06, 0.0, 0.0);
+  const perception::PerceptionInput moved = RequestPerception(req);
+  EXPECT_LT((moved.scene.origin_W_m - origin_as_given).head<2>().norm(), kVolumeRecentre_m);
+  EXPECT_EQ(moved.target_cloud_W_m.size(), centred.target_cloud_W_m.size());
+}
+
 }  // namespace
 }  // namespace twinpick::planner::pickplace

@@ -101,8 +101,8 @@ TEST(ClutterProtocol, PreplaceRefinementReEstimatesTheObjectInTheHandAndPlaces) 
   twin::SceneOptions one;
   one.min_objects = 1;
   one.max_objects = 1;
-  // Seed 7: with the issue-12 weights the in-hand estimate converges there (seeds 1-9 give an ICP
-  // rms of 5-7 mm, above the acceptance, in 6 of 8 other scenes: docs/results.md, issue 12).
+  // Seed 7: with the issue-12 weights the in-hand estimate converges there (of seeds 1-9, 6 give an
+  // ICP rms of 5-7 mm, above the acceptance: docs/results.md, issue 12).
   const twin::Scene scene = twin::GenerateScene(1, 7, catalog, twin::MjcfDir(), one);
   const app::ScenePlan plan = app::PlanScene("diffusion", scene);
   ASSERT_TRUE(plan.ok) << plan.message;

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "twin/atomic_file.h"
+#include "twin/household_shapes.h"
 #include "twin/input_error.h"
 #include "twin/mesh_build.h"
 #include "twin/mesh_io.h"
@@ -96,75 +97,28 @@ TriangleMesh MakeCup(PortableRng& rng) {
 
 TriangleMesh MakeBowl(PortableRng& rng) {
   const double rb = rng.Uniform(0.022, 0.026), rt = rng.Uniform(0.034, 0.038);
-  const double H = rng.Uniform(0.050, 0.065), t = 0.004, tb = 0.005;
-  std::vector<ProfilePoint> p = {{0, 0}};
-  // Outer wall: flat at the foot, vertical at the rim (quarter-ellipse blend).
-  for (int k = 0; k <= 8; ++k) {
-    const double s = 0.5 * kPi * k / 8.0;
-    p.push_back({rb + (rt - rb) * std::sin(s), H * (1.0 - std::cos(s))});
-  }
-  // Inner wall back down, offset by the wall thickness, to the inner floor.
-  for (int k = 8; k >= 0; --k) {
-    const double s = 0.5 * kPi * k / 8.0;
-    p.push_back({rb - t + (rt - rb) * std::sin(s), tb + (H - tb) * (1.0 - std::cos(s))});
-  }
-  p.push_back({0, tb});
-  return RevolveProfile(p, kSegments);
+  const double H = rng.Uniform(0.050, 0.065);
+  return BowlMesh(rb, rt, H, 0.004, 0.005, kSegments);
 }
 
 TriangleMesh MakeMug(PortableRng& rng) {
   const double R = rng.Uniform(0.032, 0.037), H = rng.Uniform(0.08, 0.11);
-  const double t = 0.004, tb = 0.006;
-  TriangleMesh mesh = RevolveProfile(
-      {{0, 0}, {R - kChamfer_m, 0}, {R, kChamfer_m}, {R, H}, {R - t, H}, {R - t, tb}, {0, tb}},
-      kSegments);
-  // Handle: a tube on a half circle in the XZ plane, both ends sunk 2 mm into the wall.
-  const double a = rng.Uniform(0.018, 0.020), zc = 0.55 * H, tube_r = 0.0045;
-  std::vector<Eigen::Vector3d> path;
-  path.emplace_back(R - 0.002, 0, zc - a);
-  for (int k = 0; k <= 12; ++k) {
-    const double phi = -0.5 * kPi + kPi * k / 12.0;
-    path.emplace_back(R + a * std::cos(phi), 0, zc + a * std::sin(phi));
-  }
-  path.emplace_back(R - 0.002, 0, zc + a);
-  AppendMesh(mesh, SweepTubeXZ(path, tube_r, 12));
-  return mesh;
+  const double a = rng.Uniform(0.018, 0.020);
+  return MugMesh(R, H, 0.004, 0.006, kChamfer_m, a, 0.55 * H, 0.0045, kSegments);
 }
 
 // Prisms ----------------------------------------------------------------------------------
 
 TriangleMesh MakeBox(PortableRng& rng) {
   const double W = rng.Uniform(0.04, 0.09), D = rng.Uniform(0.03, std::min(0.07, W));
-  const double H = rng.Uniform(0.10, 0.24), rc = 0.004;
-  // Rounded rectangle (4 arc points per corner), extruded to the height.
-  std::vector<Eigen::Vector2d> poly;
-  const double cx[4] = {W / 2 - rc, -W / 2 + rc, -W / 2 + rc, W / 2 - rc};
-  const double cy[4] = {D / 2 - rc, D / 2 - rc, -D / 2 + rc, -D / 2 + rc};
-  for (int c = 0; c < 4; ++c) {
-    for (int k = 0; k < 4; ++k) {
-      const double phi = 0.5 * kPi * (c + k / 3.0);
-      poly.emplace_back(cx[c] + rc * std::cos(phi), cy[c] + rc * std::sin(phi));
-    }
-  }
-  return ExtrudePolygon(poly, 0.0, H, 8);
+  const double H = rng.Uniform(0.10, 0.24);
+  return ExtrudePolygon(RoundedRectangle(W, D, 0.004), 0.0, H, 8);
 }
 
 TriangleMesh MakeCarton(PortableRng& rng) {
   const double W = rng.Uniform(0.055, 0.075), D = rng.Uniform(0.055, 0.075);
-  const double hb = rng.Uniform(0.10, 0.19), hr = 0.5 * W * std::tan(35.0 * kPi / 180.0);
-  const double fin_h = 0.010, fin_w = 0.002;
-  // House profile with the sealed fin on the ridge, in (x, z); extruded along y.
-  const std::vector<Eigen::Vector2d> house = {
-      {-W / 2, 0},   {W / 2, 0},          {W / 2, hb},         {fin_w, hb + hr - 2 * fin_w / W * hr},
-      {fin_w, hb + hr + fin_h}, {-fin_w, hb + hr + fin_h}, {-fin_w, hb + hr - 2 * fin_w / W * hr},
-      {-W / 2, hb}};
-  const TriangleMesh prism = ExtrudePolygon(house, -D / 2, D / 2, 12);
-  // Rotate +90 deg about X: the profile's second axis becomes +Z, the extrusion axis -Y.
-  TriangleMesh mesh;
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Eigen::AngleAxisd(0.5 * kPi, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  AppendMesh(mesh, prism, X);
-  return mesh;
+  const double hb = rng.Uniform(0.10, 0.19);
+  return CartonMesh(W, D, hb, 0.5 * W * std::tan(35.0 * kPi / 180.0));
 }
 
 TriangleMesh MakeShape(const std::string& category, PortableRng& rng) {

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "twin/atomic_file.h"
+#include "twin/household_shapes.h"
 #include "twin/input_error.h"
 #include "twin/mesh_build.h"
 #include "twin/mesh_io.h"
@@ -107,18 +108,6 @@ TriangleMesh DeformedSphere(const Eigen::Vector3d& semi_axes_m, const SphereNois
   return mesh;
 }
 
-// Rounded-rectangle outline (4 arc points per corner), centred.
-std::vector<Eigen::Vector2d> RoundedRect(double W, double D, double rc) {
-  std::vector<Eigen::Vector2d> poly;
-  const double cx[4] = {W / 2 - rc, -W / 2 + rc, -W / 2 + rc, W / 2 - rc};
-  const double cy[4] = {D / 2 - rc, D / 2 - rc, -D / 2 + rc, -D / 2 + rc};
-  for (int c = 0; c < 4; ++c)
-    for (int k = 0; k < 4; ++k) {
-      const double phi = 0.5 * kPi * (c + k / 3.0);
-      poly.emplace_back(cx[c] + rc * std::cos(phi), cy[c] + rc * std::sin(phi));
-    }
-  return poly;
-}
 
 // Families ---------------------------------------------------------------------------------
 
@@ -127,7 +116,7 @@ TriangleMesh MakeBox(PortableRng& rng, double u) {
   const double aspect = std::exp(Lerp(std::log(0.25), std::log(4.0), u));
   const double H = std::clamp(aspect * std::max(W, D), 0.02, 0.26);
   const double rc = rng.Uniform(0.001, 0.008);
-  return ExtrudePolygon(RoundedRect(W, D, std::min(rc, 0.3 * D)), 0.0, H, 8);
+  return ExtrudePolygon(RoundedRectangle(W, D, std::min(rc, 0.3 * D)), 0.0, H, 8);
 }
 
 TriangleMesh MakeCylinder(PortableRng& rng, double u) {
@@ -174,39 +163,16 @@ TriangleMesh MakeFruit(PortableRng& rng, double u) {
 
 TriangleMesh MakeMug(PortableRng& rng, double u) {
   const double R = Lerp(0.028, 0.038, u), H = rng.Uniform(0.07, 0.12);
-  const double t = rng.Uniform(0.003, 0.005), tb = 0.006;
-  TriangleMesh mesh = RevolveProfile(
-      {{0, 0}, {R - kChamfer_m, 0}, {R, kChamfer_m}, {R, H}, {R - t, H}, {R - t, tb}, {0, tb}},
-      kSegments);
-  // Handle: a tube on a half circle in the XZ plane, both ends sunk 2 mm into the wall.
+  const double t = rng.Uniform(0.003, 0.005);
   const double a = rng.Uniform(0.014, std::min(0.024, 0.4 * H)), zc = rng.Uniform(0.45, 0.6) * H;
   const double tube_r = rng.Uniform(0.0035, 0.006);
-  std::vector<Eigen::Vector3d> path;
-  path.emplace_back(R - 0.002, 0, zc - a);
-  for (int k = 0; k <= 12; ++k) {
-    const double phi = -0.5 * kPi + kPi * k / 12.0;
-    path.emplace_back(R + a * std::cos(phi), 0, zc + a * std::sin(phi));
-  }
-  path.emplace_back(R - 0.002, 0, zc + a);
-  AppendMesh(mesh, SweepTubeXZ(path, tube_r, 12));
-  return mesh;
+  return MugMesh(R, H, t, 0.006, kChamfer_m, a, zc, tube_r, kSegments);
 }
 
 TriangleMesh MakeBowl(PortableRng& rng, double u) {
   const double rt = Lerp(0.030, 0.038, u), rb = rng.Uniform(0.018, rt - 0.008);
-  const double H = rng.Uniform(0.04, 0.07), t = rng.Uniform(0.003, 0.005), tb = 0.005;
-  std::vector<ProfilePoint> p = {{0, 0}};
-  // Outer wall: flat at the foot, vertical at the rim (quarter-ellipse blend), inner wall back.
-  for (int k = 0; k <= 8; ++k) {
-    const double s = 0.5 * kPi * k / 8.0;
-    p.push_back({rb + (rt - rb) * std::sin(s), H * (1.0 - std::cos(s))});
-  }
-  for (int k = 8; k >= 0; --k) {
-    const double s = 0.5 * kPi * k / 8.0;
-    p.push_back({rb - t + (rt - rb) * std::sin(s), tb + (H - tb) * (1.0 - std::cos(s))});
-  }
-  p.push_back({0, tb});
-  return RevolveProfile(p, kSegments);
+  const double H = rng.Uniform(0.04, 0.07), t = rng.Uniform(0.003, 0.005);
+  return BowlMesh(rb, rt, H, t, 0.005, kSegments);
 }
 
 TriangleMesh MakeCup(PortableRng& rng, double u) {
@@ -221,17 +187,7 @@ TriangleMesh MakeCup(PortableRng& rng, double u) {
 TriangleMesh MakeCarton(PortableRng& rng, double u) {
   const double W = rng.Uniform(0.05, 0.075), D = rng.Uniform(0.05, 0.075), hb = Lerp(0.06, 0.20, u);
   const double hr = 0.5 * W * std::tan(rng.Uniform(25.0, 40.0) * kPi / 180.0);
-  const double fin_h = 0.010, fin_w = 0.002;
-  // House profile with the sealed fin on the ridge in (x, z), extruded along y, turned upright.
-  const std::vector<Eigen::Vector2d> house = {
-      {-W / 2, 0},   {W / 2, 0},          {W / 2, hb},         {fin_w, hb + hr - 2 * fin_w / W * hr},
-      {fin_w, hb + hr + fin_h}, {-fin_w, hb + hr + fin_h}, {-fin_w, hb + hr - 2 * fin_w / W * hr},
-      {-W / 2, hb}};
-  TriangleMesh mesh;
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Eigen::AngleAxisd(0.5 * kPi, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  AppendMesh(mesh, ExtrudePolygon(house, -D / 2, D / 2, 12), X);
-  return mesh;
+  return CartonMesh(W, D, hb, hr);
 }
 
 TriangleMesh MakeTorus(PortableRng& rng, double u) {

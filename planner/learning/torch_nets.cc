@@ -154,16 +154,27 @@ GraspModel MakeModel(std::uint64_t seed) {
   return model;
 }
 
-EigenDiffusionMlp ExportMlp(DiffusionMlp& mlp) {
-  EigenDiffusionMlp out;
+namespace {
+
+// Each nn::Linear's weight (out x in) and bias as Eigen matrices. Torch is row-major: map as
+// row-major, store column-major.
+void ExportLinearLayers(std::vector<torch::nn::Linear>& layers, std::vector<Eigen::MatrixXf>* weights,
+                        std::vector<Eigen::VectorXf>* biases) {
   torch::NoGradGuard no_grad;
-  for (auto& layer : mlp->layers) {
+  for (auto& layer : layers) {
     const torch::Tensor w = layer->weight.detach().contiguous().to(torch::kFloat);
     const torch::Tensor b = layer->bias.detach().contiguous().to(torch::kFloat);
-    // Torch is row-major (out x in): map as row-major, store column-major.
-    out.weights.push_back(Eigen::Map<const MatrixXfR>(w.data_ptr<float>(), w.size(0), w.size(1)));
-    out.biases.push_back(Eigen::Map<const Eigen::VectorXf>(b.data_ptr<float>(), b.size(0)));
+    weights->push_back(Eigen::Map<const MatrixXfR>(w.data_ptr<float>(), w.size(0), w.size(1)));
+    biases->push_back(Eigen::Map<const Eigen::VectorXf>(b.data_ptr<float>(), b.size(0)));
   }
+}
+
+}  // namespace
+
+EigenDiffusionMlp ExportMlp(DiffusionMlp& mlp) {
+  EigenDiffusionMlp out;
+  ExportLinearLayers(mlp->layers, &out.weights, &out.biases);
+  torch::NoGradGuard no_grad;
   const torch::Tensor fw = mlp->fourier_w.contiguous();
   out.fourier_w.assign(fw.data_ptr<float>(), fw.data_ptr<float>() + fw.numel());
   return out;
@@ -171,13 +182,7 @@ EigenDiffusionMlp ExportMlp(DiffusionMlp& mlp) {
 
 EigenCriticMlp ExportCritic(PoseCritic& critic) {
   EigenCriticMlp out;
-  torch::NoGradGuard no_grad;
-  for (auto& layer : critic->layers) {
-    const torch::Tensor w = layer->weight.detach().contiguous().to(torch::kFloat);
-    const torch::Tensor b = layer->bias.detach().contiguous().to(torch::kFloat);
-    out.weights.push_back(Eigen::Map<const MatrixXfR>(w.data_ptr<float>(), w.size(0), w.size(1)));
-    out.biases.push_back(Eigen::Map<const Eigen::VectorXf>(b.data_ptr<float>(), b.size(0)));
-  }
+  ExportLinearLayers(critic->layers, &out.weights, &out.biases);
   return out;
 }
 

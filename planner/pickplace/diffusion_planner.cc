@@ -86,6 +86,9 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
   BinOutcome last;
   int total_converged = 0;
 
+  // The pose critic applies after the voxel mask when the weights hold one (issue 12).
+  const bool use_critic = o.ablations.validness_mask && o.ablations.pose_critic && request.networks != nullptr &&
+                          request.networks->info().pose_critic;
   for (const int bin : bins) {
     BinOutcome outcome;
     // Initial configurations from the step-K poses.
@@ -148,8 +151,6 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
     }
     // The pose critic on the whole pick pose (weights that hold one), in one batch.
     std::vector<PlanCandidate> survivors;
-    const bool use_critic = o.ablations.validness_mask && o.ablations.pose_critic && request.networks != nullptr &&
-                            request.networks->info().pose_critic;
     if (use_critic && !passed_voxel_mask.empty()) {
       std::vector<Eigen::Isometry3d> X;
       for (const PlanCandidate& c : passed_voxel_mask) X.push_back(c.X_WH_pick);
@@ -215,9 +216,7 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
       result.failure = FailureClass::kInvalidGrasp;
       result.message = std::to_string(total_converged) +
                        " converged candidate(s), none valid at its pick TCP voxel" +
-                       (request.networks != nullptr && request.networks->info().pose_critic && o.ablations.pose_critic
-                            ? " and by the pose critic"
-                            : "");
+                       (use_critic ? " and by the pose critic" : "");
     } else {
       result.failure = FailureClass::kIk;
       result.message = "no candidate's couplings and place converged";

@@ -159,25 +159,32 @@ DepthWorld BuildDepthWorld(const std::vector<DepthImage>& frames, std::uint16_t 
   return world;
 }
 
+bool ObservedTopBandCentre(const std::vector<Eigen::Vector3d>& observed_W, double table_z_m,
+                           Eigen::Vector2d* centre_W_m, double* top_m) {
+  double top = table_z_m;
+  for (const Eigen::Vector3d& p : observed_W) top = std::max(top, p.z());
+  if (top_m) *top_m = top;
+  const double band_floor = top - std::max(0.02, 0.3 * (top - table_z_m));
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  int n = 0;
+  for (const Eigen::Vector3d& p : observed_W)
+    if (p.z() >= band_floor) {
+      sum += p.head<2>();
+      ++n;
+    }
+  *centre_W_m = sum / static_cast<double>(std::max(n, 1));
+  return n > 0;
+}
+
 PerceivedObject PerceiveObject(const DepthWorld& world, int min_points) {
   PerceivedObject o;
   o.observed_points = static_cast<int>(world.target_observed_W.size());
   if (o.observed_points < min_points || world.target_voxels_W.empty()) return o;
-  // Height: the top of the observed surface above the table.
+  // Height (top of the observed surface above the table) and the footprint centre.
   double top = world.table_z_m;
-  for (const Eigen::Vector3d& p : world.target_observed_W) top = std::max(top, p.z());
-  o.height_m = top - world.table_z_m;
-  // Footprint centre: mean x, y of the observed points in the top band (the upper 30 % of the
-  // height, at least 2 cm): the sides a camera sees off its axis would pull the mean toward it.
-  const double band_floor = top - std::max(0.02, 0.3 * o.height_m);
   Eigen::Vector2d c = Eigen::Vector2d::Zero();
-  int n = 0;
-  for (const Eigen::Vector3d& p : world.target_observed_W)
-    if (p.z() >= band_floor) {
-      c += p.head<2>();
-      ++n;
-    }
-  c /= static_cast<double>(std::max(n, 1));
+  ObservedTopBandCentre(world.target_observed_W, world.table_z_m, &c, &top);
+  o.height_m = top - world.table_z_m;
   o.footprint_centre_W_m = Eigen::Vector3d(c.x(), c.y(), world.table_z_m);
   // Bounding box and completed shape from the target's boundary voxels (their hull is the shape).
   o.min_W_m = Eigen::Vector3d::Constant(INFINITY);

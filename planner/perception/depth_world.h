@@ -71,4 +71,10 @@ struct PerceivedObject {
 // Throws nothing: ok = false with fewer than min_points observed target points.
 PerceivedObject PerceiveObject(const DepthWorld& world, int min_points = 20);
 
+// The footprint rule: mean x, y of the observed points in their top band (the upper 30 % of their
+// height above the table, at least 2 cm), so the sides an off-axis camera sees do not pull it.
+// *top_m receives the highest point's z (table_z_m when there is none). False without points.
+bool ObservedTopBandCentre(const std::vector<Eigen::Vector3d>& observed_W, double table_z_m,
+                           Eigen::Vector2d* centre_W_m, double* top_m = nullptr);
+
 }  // namespace twinpick::planner::perception

@@ -103,25 +103,6 @@ void ValidateRequest(const PickPlaceRequest& r, bool needs_networks) {
   r.options.Validate();
 }
 
-namespace {
-
-// Centre (x, y) of the target's observed points in their top band (the upper 30 % of the height,
-// at least 2 cm), the footprint-centre rule of perception::PerceiveObject; false without points.
-bool ObservedTopBandCentre(const std::vector<Eigen::Vector3d>& cloud_W, double table_z_m, Eigen::Vector2d* c) {
-  double top = table_z_m;
-  for (const Eigen::Vector3d& p : cloud_W) top = std::max(top, p.z());
-  const double band_floor = top - std::max(0.02, 0.3 * (top - table_z_m));
-  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
-  int n = 0;
-  for (const Eigen::Vector3d& p : cloud_W)
-    if (p.z() >= band_floor) sum += p.head<2>(), ++n;
-  if (n == 0) return false;
-  *c = sum / n;
-  return true;
-}
-
-}  // namespace
-
 perception::PerceptionInput RequestPerception(const PickPlaceRequest& request) {
   const perception::DepthImage filled = perception::FillDepthHoles(request.frames[0], request.options.fill_depth_holes_px);
   const int target_index = static_cast<int>(request.target_label) - 1;
@@ -132,7 +113,7 @@ perception::PerceptionInput RequestPerception(const PickPlaceRequest& request) {
   // object lies more than kVolumeRecentre_m from it: an object whose frame origin is not at its
   // centre (scanned meshes) would sit off-centre in the cube the networks were trained on.
   Eigen::Vector2d c;
-  if (ObservedTopBandCentre(input.target_cloud_W_m, request.cell->table_top_z_m, &c) &&
+  if (perception::ObservedTopBandCentre(input.target_cloud_W_m, request.cell->table_top_z_m, &c) &&
       (c - p_estimate_W.head<2>()).norm() > kVolumeRecentre_m)
     input = perception::BuildPerceptionInput(filled, target_index, Eigen::Vector3d(c.x(), c.y(), p_estimate_W.z()),
                                              request.cell->table_top_z_m);

@@ -31,6 +31,10 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--min-objects", config->min_objects, "fewest objects per scene, in [1, 5]")->capture_default_str();
   cmd->add_option("--max-objects", config->max_objects, "most objects per scene, in [--min-objects, 5]")->capture_default_str();
   cmd->add_option("--shard", *shard, "i/N: this run does the scenes k with k % N == i")->capture_default_str();
+  cmd->add_option("--threads", config->threads,
+                  "diffusion planner's candidate threads, 0 = all cores (results do not depend on it; give 1 to each "
+                  "of several shards run side by side)")
+      ->capture_default_str();
   cmd->add_option("--out", config->out_dir,
                   "results folder (default: recordings/eval_<planner>_s<N>_seed<S>_n<M>[_shard<i>of<N>])");
   cmd->add_flag("--record", config->record, "also write a run directory (log + video) per trial under OUT/runs");

@@ -20,6 +20,7 @@ struct PlanFlags {
   std::string planner = "oracle", scene, frames, out, depth_noise = "none", pose_error = "none";
   int scenario = 1;
   std::uint64_t seed = 0;
+  int threads = 0;  // candidate threads of the diffusion planner (0 = all cores)
 };
 
 // Plan from a frames folder (docs/frames_format.md): no scene, no ground truth.
@@ -36,6 +37,8 @@ ScenePlan PlanFromFrames(const PlanFlags& flags) {
   const render::SensorFrame frame = render::ReadSensorFrameFiles(flags.frames, target.camera);
   render::CheckTargetVisible(frame, target, flags.frames);
   PlanSceneOptions options;
+  options.planner.threads = flags.threads;
+  options.planner.Validate();
   double load_s = 0.0;
   ScenePlan out;
   const auto networks = LoadPlannerNetworks(options, &load_s, &out.networks);
@@ -76,6 +79,9 @@ void RegisterPlanCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--depth-noise", flags->depth_noise, "perception planners: none, kinect or d435")->capture_default_str();
   cmd->add_option("--pose-error", flags->pose_error, "perception planners: none, default or MM,YAW_DEG,TILT_DEG")
       ->capture_default_str();
+  cmd->add_option("--threads", flags->threads,
+                  "diffusion planner: threads for the candidates, 0 = all cores (the plan is the same for any count)")
+      ->capture_default_str();
   cmd->add_option("--out", flags->out, "plan file to write")->required();
   cmd->callback([flags, &exit_code]() {
     ScenePlan plan;
@@ -95,6 +101,8 @@ void RegisterPlanCommand(CLI::App& app, int& exit_code) {
         scene = twin::GenerateScene(flags->scenario, flags->seed, catalog, twin::MjcfDir());
       }
       PlanSceneOptions options;
+      options.planner.threads = flags->threads;
+      options.planner.Validate();
       options.sensors.depth_noise = flags->depth_noise;
       options.sensors.pose_error = twin::ParsePoseErrorModel(flags->pose_error);
       options.sensors.seed = flags->seed;

@@ -93,6 +93,7 @@ PlanSceneOptions EvalPlanOptions(const EvaluationConfig& config) {
   options.sensors.depth_noise = config.depth_noise;
   options.sensors.pose_error = twin::ParsePoseErrorModel(config.pose_error);
   options.sensors.seed = config.seed;
+  options.planner.threads = config.threads;
   return options;
 }
 
@@ -129,6 +130,7 @@ void EvaluationConfig::Validate() const {
   CheckPlannerName(planner);
   if (scenario < 1 || scenario > 3) throw twin::InputError("--scenario", "scenario", "must be 1, 2 or 3");
   if (scenes < 1 || scenes > 100000) throw twin::InputError("--scenes", "scenes", "must be in [1, 100000]");
+  if (threads < 0 || threads > 64) throw twin::InputError("--threads", "threads", "must be in [0, 64] (0 = all cores)");
   if (min_objects < 1 || min_objects > 5) throw twin::InputError("--min-objects", "min_objects", "must be in [1, 5]");
   if (max_objects < min_objects || max_objects > 5)
     throw twin::InputError("--max-objects", "max_objects", "must be in [--min-objects, 5]");

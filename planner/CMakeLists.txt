@@ -8,8 +8,9 @@ target_include_directories(twinpick_learning SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS
 # twinpick_planner: everything that decides (kinematics, QP, IK, motion, perception, grasps, pick-and-place).
 find_package(fcl REQUIRED)
 find_package(ompl REQUIRED)
+find_package(Threads REQUIRED)
 file(GLOB_RECURSE PLANNER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 list(FILTER PLANNER_SOURCES EXCLUDE REGEX "/planner/learning/")
 add_library(twinpick_planner STATIC ${PLANNER_SOURCES})
 target_include_directories(twinpick_planner SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
-target_link_libraries(twinpick_planner PUBLIC twinpick_twin twinpick_learning fcl ${OMPL_LIBRARIES})
+target_link_libraries(twinpick_planner PUBLIC twinpick_twin twinpick_learning fcl ${OMPL_LIBRARIES} Threads::Threads)

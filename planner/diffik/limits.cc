@@ -1,6 +1,7 @@
 #include "planner/diffik/limits.h"
 
 #include <algorithm>
+#include <array>
 
 namespace twinpick::planner::diffik {
 namespace {
@@ -33,10 +34,11 @@ void JointStepBounds(const kinematics::ArmKinematics& kin, const Vector7d& q_rad
 
 CollisionRows BuildCollisionRows(const kinematics::ArmKinematics& kin, const kinematics::CollisionModel& collision,
                                  const kinematics::ArmKinematics::Frames& frames, const DiffIkOptions& options,
-                                 double threshold_m) {
-  const auto env = collision.ClosePairs(frames, threshold_m);
+                                 double threshold_m, double query_threshold_m) {
+  const double query_m = std::max(threshold_m, query_threshold_m);
+  const auto env = collision.ClosePairs(frames, query_m);
   std::vector<kinematics::SelfPair> self;
-  if (options.self_collision) self = collision.CloseSelfPairs(frames, threshold_m);
+  if (options.self_collision) self = collision.CloseSelfPairs(frames, query_m);
   CollisionRows r;
   r.G.resize(static_cast<int>(env.size() + self.size()), 7);
   r.h.resize(r.G.rows());
@@ -54,13 +56,22 @@ CollisionRows BuildCollisionRows(const kinematics::ArmKinematics& kin, const kin
     r.h[row] = RowBound(options, distance_m);
     ++row;
   };
+  // A pair between threshold_m and query_m only bounds the distance: no row.
+  auto beyond = [&](double distance_m) {
+    if (distance_m < threshold_m) return false;
+    r.min_distance_m = std::min(r.min_distance_m, distance_m);
+    ++source;
+    return true;
+  };
   // Robot-environment pairs: d_dot = n^T v_robot.
   for (const auto& p : env) {
+    if (beyond(p.distance_m)) continue;
     const int link = proxies[p.proxy].link;
     add(-p.normal_W.transpose() * kin.PointJacobian(frames, link, p.p_robot_W), p.distance_m);
   }
   // Self pairs: d_dot = n^T (v_a - v_b), n from b to a.
   for (const auto& p : self) {
+    if (beyond(p.distance_m)) continue;
     const int la = proxies[p.proxy_a].link, lb = proxies[p.proxy_b].link;
     add(-p.normal_W.transpose() * (kin.PointJacobian(frames, la, p.p_a_W) - kin.PointJacobian(frames, lb, p.p_b_W)),
         p.distance_m);
@@ -72,15 +83,24 @@ CollisionRows BuildCollisionRows(const kinematics::ArmKinematics& kin, const kin
 
 double MaxProxyDisplacementM(const kinematics::ArmKinematics& kin, const kinematics::ArmKinematics::Frames& frames,
                              const Vector7d& dq_rad) {
+  // The step's displacement field per link: joints 1..l move link l rigidly, so a point p on it
+  // moves by w_l x p + c_l with w_l = sum_i dq_i axis_i, c_l = -sum_i dq_i axis_i x origin_i
+  // (i < l); the same numbers as the point Jacobians times dq, without building them.
+  std::array<Eigen::Vector3d, 8> w_rad, c_m;
+  w_rad[0].setZero();
+  c_m[0].setZero();
+  for (int i = 0; i < 7; ++i) {
+    w_rad[i + 1] = w_rad[i] + dq_rad[i] * frames.axis_W[i];
+    c_m[i + 1] = c_m[i] - dq_rad[i] * frames.axis_W[i].cross(frames.origin_W[i]);
+  }
   // Segment points move at most as fast as an end point, surface points add radius * |w|.
   double worst = 0.0;
   for (const auto& c : kin.proxies()) {
     const Eigen::Isometry3d& X = frames.X_WL[c.link];
     const Eigen::Vector3d a_W = X * c.a_L, b_W = X * c.b_L;
-    const auto Ja = kin.FrameJacobian(frames, c.link, a_W);
-    const Eigen::Matrix<double, 6, 1> Va = Ja * dq_rad;
-    const double vb = (kin.PointJacobian(frames, c.link, b_W) * dq_rad).norm();
-    worst = std::max(worst, std::max(Va.tail<3>().norm(), vb) + c.radius_m * Va.head<3>().norm());
+    const Eigen::Vector3d& w = w_rad[c.link];
+    const double va = (w.cross(a_W) + c_m[c.link]).norm(), vb = (w.cross(b_W) + c_m[c.link]).norm();
+    worst = std::max(worst, std::max(va, vb) + c.radius_m * w.norm());
   }
   return worst;
 }

@@ -26,9 +26,11 @@ struct CollisionRows {
   double min_distance_m = 1e9;                 // closest pair seen (1e9 when none)
   int rows() const { return static_cast<int>(h.size()); }
 };
+// query_threshold_m > threshold_m looks further (min_distance_m then covers every pair closer
+// than query_threshold_m) but still builds rows only for the pairs closer than threshold_m.
 CollisionRows BuildCollisionRows(const kinematics::ArmKinematics& kin, const kinematics::CollisionModel& collision,
                                  const kinematics::ArmKinematics::Frames& frames, const DiffIkOptions& options,
-                                 double threshold_m);
+                                 double threshold_m, double query_threshold_m = 0.0);
 
 // Upper bound (first order) on how far any point of any robot proxy moves under dq [m].
 double MaxProxyDisplacementM(const kinematics::ArmKinematics& kin, const kinematics::ArmKinematics::Frames& frames,

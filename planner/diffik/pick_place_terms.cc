@@ -65,14 +65,22 @@ PickPlaceLinearisation Linearise(const kinematics::ArmKinematics& kin, const std
 }
 
 qp::QpProblem EmptyPickPlaceQp() {
-  constexpr int n = 6 * 7 + 6;
   qp::QpProblem p;
-  p.H = Eigen::MatrixXd::Zero(n, n);
-  p.g = Eigen::VectorXd::Zero(n);
-  p.hessian_blocks = {7, 7, 7, 7, 7, 7, 6};
-  p.lb = Eigen::VectorXd::Constant(n, -qp::kInf);
-  p.ub = Eigen::VectorXd::Constant(n, qp::kInf);
+  ResetPickPlaceQp(&p);
   return p;
+}
+
+void ResetPickPlaceQp(qp::QpProblem* p) {
+  constexpr int n = 6 * 7 + 6;
+  p->H.setZero(n, n);
+  p->g.setZero(n);
+  p->hessian_blocks = {7, 7, 7, 7, 7, 7, 6};
+  p->lb.setConstant(n, -qp::kInf);
+  p->ub.setConstant(n, qp::kInf);
+  p->A_eq.resize(0, n);
+  p->b_eq.resize(0);
+  p->C.resize(0, n);
+  p->d.resize(0);
 }
 
 void AddPlaceCost(const PickPlaceSpec& spec, const Eigen::Isometry3d& X_WO_beta, const DiffIkOptions& options,
@@ -106,8 +114,8 @@ void AddPlaceCost(const PickPlaceSpec& spec, const Eigen::Isometry3d& X_WO_beta,
 void SetCouplingRows(const PickPlaceSpec& spec, const PickPlaceOffsets& offsets, const PickPlaceLinearisation& lin,
                      const Eigen::Isometry3d& X_WO_beta, double scale, qp::QpProblem* p) {
   const int n = static_cast<int>(p->H.rows());
-  p->A_eq = Eigen::MatrixXd::Zero(30, n);
-  p->b_eq = Eigen::VectorXd::Zero(30);
+  p->A_eq.setZero(30, n);
+  p->b_eq.setZero(30);
   // Approach/entry k of anchor a: X_k = L_k X_a R_k.
   const Matrix6d Ad_R_inv = Adjoint(offsets.X_approach.inverse());
   for (int i = 0; i < 4; ++i) {
@@ -134,16 +142,24 @@ void SetCouplingRows(const PickPlaceSpec& spec, const PickPlaceOffsets& offsets,
 
 int SetCollisionRows(const kinematics::ArmKinematics& kin, const kinematics::CollisionModel* collision,
                      const PickPlaceLinearisation& lin, const DiffIkOptions& options,
-                     const std::array<double, 6>& threshold_m, qp::QpProblem* p) {
+                     const std::array<double, 6>& threshold_m, qp::QpProblem* p, CollisionClearance* clearance) {
   const int n = static_cast<int>(p->H.rows());
   std::array<CollisionRows, 6> rows;
   int m = 0;
   for (int k = 0; k < 6; ++k) {
-    if (collision) rows[k] = BuildCollisionRows(kin, *collision, lin.frames[k], options, threshold_m[k]);
+    if (!collision) continue;
+    if (clearance == nullptr) {
+      rows[k] = BuildCollisionRows(kin, *collision, lin.frames[k], options, threshold_m[k]);
+    } else if (clearance->lower_bound_m[k] < threshold_m[k]) {
+      // Look a little further, so that the next steps can skip while nothing is near.
+      const double query_m = threshold_m[k] + CollisionClearance::kClearanceLookahead_m;
+      rows[k] = BuildCollisionRows(kin, *collision, lin.frames[k], options, threshold_m[k], query_m);
+      clearance->lower_bound_m[k] = std::min(rows[k].min_distance_m, query_m);
+    }
     m += rows[k].rows();
   }
-  p->C = Eigen::MatrixXd::Zero(m, n);
-  p->d = Eigen::VectorXd::Zero(m);
+  p->C.setZero(m, n);
+  p->d.setZero(m);
   int r = 0;
   for (int k = 0; k < 6; ++k) {
     p->C.block(r, 7 * k, rows[k].rows(), 7) = rows[k].G;

@@ -55,6 +55,8 @@ PickPlaceLinearisation Linearise(const kinematics::ArmKinematics& kin, const std
 
 // An empty problem of the right size: zero H and g, Hessian blocks, unbounded variables.
 qp::QpProblem EmptyPickPlaceQp();
+// The same in place, keeping p's storage (no allocation when the sizes repeat).
+void ResetPickPlaceQp(qp::QpProblem* p);
 
 // Place cost (xi_o - xi_beta)^T Q (xi_o - xi_beta) with Q per place mode (and the region's bounds
 // on xi_beta), plus damping on xi_beta; Q = 0 in the projection QP.
@@ -65,11 +67,24 @@ void AddPlaceCost(const PickPlaceSpec& spec, const Eigen::Isometry3d& X_WO_beta,
 void SetCouplingRows(const PickPlaceSpec& spec, const PickPlaceOffsets& offsets, const PickPlaceLinearisation& lin,
                      const Eigen::Isometry3d& X_WO_beta, double scale, qp::QpProblem* p);
 
+// Per configuration: a lower bound on the distance of every robot pair (environment and self),
+// carried over steps so that a configuration no pair can reach skips its collision query (its
+// rows would be empty). A query looks kClearanceLookahead_m beyond its threshold to set the
+// bound; each step lowers it by twice (self pairs: both ends move) the step's proxy displacement.
+struct CollisionClearance {
+  static constexpr double kClearanceLookahead_m = 0.015;
+  std::array<double, 6> lower_bound_m;
+  CollisionClearance() { lower_bound_m.fill(-1.0); }  // unknown: query
+  void Moved(int k, double displacement_m) { lower_bound_m[k] -= 2.0 * displacement_m; }
+};
+
 // Collision rows of every configuration at its query threshold, stacked into p->C, p->d; returns
-// the row count (0 without a collision model).
+// the row count (0 without a collision model). With a clearance, configurations whose bound is
+// at least their threshold are not queried (the same rows), and the others update their bound.
 int SetCollisionRows(const kinematics::ArmKinematics& kin, const kinematics::CollisionModel* collision,
                      const PickPlaceLinearisation& lin, const DiffIkOptions& options,
-                     const std::array<double, 6>& threshold_m, qp::QpProblem* p);
+                     const std::array<double, 6>& threshold_m, qp::QpProblem* p,
+                     CollisionClearance* clearance = nullptr);
 
 // Raise each configuration's threshold to what the step x needs; true when one was raised.
 bool WidenCollisionThresholds(const kinematics::ArmKinematics& kin, const PickPlaceLinearisation& lin,

@@ -1,6 +1,9 @@
 // Eigen inference of the diffusion MLP.
 #include "planner/learning/eigen_mlp.h"
 
+#include <stdexcept>
+#include <string>
+
 namespace twinpick::planner::learning {
 
 namespace {
@@ -28,6 +31,35 @@ Eigen::MatrixXf EigenDiffusionMlp::Forward(const Eigen::MatrixXf& poses_27xB, in
     h.swap(next);
   }
   return h;
+}
+
+FoldedDiffusionMlp::FoldedDiffusionMlp(const EigenDiffusionMlp& mlp, const Eigen::VectorXf& condition_131)
+    : mlp_(mlp) {
+  for (size_t i = 0; i + 1 < mlp.weights.size(); ++i)
+    if (mlp.weights[i].rows() != kDiffusionHidden)
+      throw std::logic_error("FoldedDiffusionMlp: hidden layers must be " + std::to_string(kDiffusionHidden) + " wide");
+  // bias0[:, k-1] = b0 + W0_time time(k) + W0_condition condition.
+  const Eigen::MatrixXf& W0 = mlp.weights[0];
+  const Eigen::VectorXf fixed = mlp.biases[0] + W0.rightCols(kGrsBinInputs + kSceneEmbeddingSize) * condition_131;
+  Eigen::MatrixXf time(kTimeEmbeddingSize, kDiffusionSteps);
+  for (int k = 1; k <= kDiffusionSteps; ++k) TimeEmbedding(mlp.fourier_w, k, time.col(k - 1).data());
+  bias0_ = W0.middleCols(kPoseEncodingSize, kTimeEmbeddingSize) * time;
+  bias0_.colwise() += fixed;
+}
+
+void FoldedDiffusionMlp::Forward(const float* pose_27, int k, float* out_6) const {
+  // Fixed-size activations on the stack; the weights stay where the MLP holds them.
+  using Hidden = Eigen::Matrix<float, kDiffusionHidden, 1>;
+  const Eigen::Map<const Eigen::Matrix<float, kPoseEncodingSize, 1>> pose(pose_27);
+  Hidden h = mlp_.weights[0].leftCols(kPoseEncodingSize) * pose + bias0_.col(k - 1);
+  h.array() = h.array() / (1.0f + (-h.array()).exp());
+  const size_t n = mlp_.weights.size();
+  for (size_t i = 1; i + 1 < n; ++i) {
+    Hidden next = mlp_.weights[i] * h + mlp_.biases[i];
+    h.array() = next.array() / (1.0f + (-next.array()).exp());
+  }
+  Eigen::Map<Eigen::Matrix<float, kDiffusionOutputSize, 1>> out(out_6);
+  out = mlp_.weights[n - 1] * h + mlp_.biases[n - 1];
 }
 
 }  // namespace twinpick::planner::learning

@@ -27,4 +27,19 @@ struct EigenDiffusionMlp {
   Eigen::MatrixXf Forward(const Eigen::MatrixXf& poses_27xB, int k, const Eigen::VectorXf& condition_131) const;
 };
 
+// The MLP for one conditioning vector, one pose at a time: the first layer's bias from the
+// condition and from the time embedding of every step k = 1..kDiffusionSteps is folded once, so a
+// step is the pose block of the first layer and the hidden layers, with no allocation. The same
+// outputs as Forward with a batch of one (up to float rounding). Keeps a reference to mlp.
+class FoldedDiffusionMlp {
+ public:
+  FoldedDiffusionMlp(const EigenDiffusionMlp& mlp, const Eigen::VectorXf& condition_131);
+  // Outputs (6, network units) for one encoded pose (27 floats) at step k in [1, kDiffusionSteps].
+  void Forward(const float* pose_27, int k, float* out_6) const;
+
+ private:
+  const EigenDiffusionMlp& mlp_;
+  Eigen::MatrixXf bias0_;  // hidden x kDiffusionSteps: column k - 1 for step k
+};
+
 }  // namespace twinpick::planner::learning

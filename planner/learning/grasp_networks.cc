@@ -161,6 +161,35 @@ std::vector<Vector6d> TorchGraspNetworks::DenoisingTwists(const DetectorVolumes&
   return V;
 }
 
+namespace {
+
+// The Eigen MLP folded for one condition (eigen_mlp.h), plus the pose encoding and the process.
+class FoldedPoseDenoiser final : public PoseDenoiser {
+ public:
+  FoldedPoseDenoiser(const EigenDiffusionMlp& mlp, const Eigen::VectorXf& condition, const Eigen::Vector3d& centre_W)
+      : mlp_(mlp, condition), centre_W_(centre_W) {}
+  Vector6d Twist(const Eigen::Isometry3d& X_WH, int k, std::mt19937_64* noise) const override {
+    if (k < 1 || k > kDiffusionSteps)
+      throw twin::InputError("PoseDenoiser::Twist", "k", "must be in [1, " + std::to_string(kDiffusionSteps) +
+                                                             "], got " + std::to_string(k));
+    float pose[kPoseEncodingSize], out[kDiffusionOutputSize];
+    EncodePose(X_WH, centre_W_, pose);
+    mlp_.Forward(pose, k, out);
+    return ReverseTwist(OutputToDisplacement(out), k, noise);
+  }
+
+ private:
+  FoldedDiffusionMlp mlp_;
+  Eigen::Vector3d centre_W_;
+};
+
+}  // namespace
+
+std::unique_ptr<PoseDenoiser> TorchGraspNetworks::MakeDenoiser(const DetectorVolumes& volumes, int grs_bin) const {
+  return std::make_unique<FoldedPoseDenoiser>(mlp_, ConditionVector(volumes, grs_bin, info_.bin_conditioning),
+                                              volumes.Centre_W());
+}
+
 std::vector<Eigen::Isometry3d> TorchGraspNetworks::SampleInitialPoses(const DetectorVolumes& volumes, int count,
                                                                       std::mt19937_64& rng) const {
   std::vector<Eigen::Isometry3d> X(std::max(0, count));

@@ -52,6 +52,18 @@ struct ModelInfo {
   bool pose_critic = false;           // the file holds a trained pose critic (issue 12; pose_critic.h)
 };
 
+// The reverse process for one set of volumes and one GRS bin, stepped one pose at a time (the
+// planner's candidate threads): the conditioning (bin, scene embedding, the time embedding of
+// every step) is folded into the first layer once, and a step allocates nothing. Const and
+// thread-safe; it refers to the networks that made it, which must outlive it.
+class PoseDenoiser {
+ public:
+  virtual ~PoseDenoiser() = default;
+  // DenoisingTwists for the one pose X_WH at step k in [1, kDiffusionSteps] (the same twist up to
+  // float rounding); with a generator, the process's noise for step k is added.
+  virtual Vector6d Twist(const Eigen::Isometry3d& X_WH, int k, std::mt19937_64* noise = nullptr) const = 0;
+};
+
 class GraspNetworks {
  public:
   // Loads a weights file written by `twinpick train`. Throws twin::InputError(path, field, ...) for
@@ -72,6 +84,8 @@ class GraspNetworks {
                                                 const std::vector<Eigen::Isometry3d>& X_WH, int k,
                                                 int grs_bin, std::mt19937_64* noise = nullptr) const = 0;
 
+  // A PoseDenoiser for these volumes and GRS bin (as DenoisingTwists; same checks).
+  virtual std::unique_ptr<PoseDenoiser> MakeDenoiser(const DetectorVolumes& volumes, int grs_bin) const = 0;
   // Initial poses for the reverse process: the step-K distribution around the volume centre.
   virtual std::vector<Eigen::Isometry3d> SampleInitialPoses(const DetectorVolumes& volumes, int count,
                                                             std::mt19937_64& rng) const = 0;

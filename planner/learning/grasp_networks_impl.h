@@ -16,6 +16,7 @@ class TorchGraspNetworks final : public GraspNetworks {
   DetectorVolumes Detect(const perception::TsdfGrid& scene, const perception::TsdfGrid& target) const override;
   std::vector<Vector6d> DenoisingTwists(const DetectorVolumes& volumes, const std::vector<Eigen::Isometry3d>& X_WH,
                                         int k, int grs_bin, std::mt19937_64* noise) const override;
+  std::unique_ptr<PoseDenoiser> MakeDenoiser(const DetectorVolumes& volumes, int grs_bin) const override;
   std::vector<Eigen::Isometry3d> SampleInitialPoses(const DetectorVolumes& volumes, int count,
                                                     std::mt19937_64& rng) const override;
   std::vector<float> PoseValidness(const DetectorVolumes& volumes,

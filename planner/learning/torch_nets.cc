@@ -1,6 +1,8 @@
 // The LibTorch modules: VGN-style detector with parity-folded upsampling convolutions, diffusion MLP.
 #include "planner/learning/torch_nets.h"
 
+#include <dlfcn.h>
+
 #include <atomic>
 #include <mutex>
 #include <cmath>
@@ -207,6 +209,12 @@ torch::Tensor VolumesTensor(const std::vector<float>& scene, const std::vector<f
 
 void SetTorchThreads(int threads) {
   if (threads > 0 && torch::get_num_threads() != threads) torch::set_num_threads(threads);
+  // LibTorch's BLAS (Debian's OpenBLAS, pthread build) keeps its own worker threads, which spin
+  // (sched_yield) after every call beside the planner's threads: give it the same count. Looked up
+  // at run time, so another BLAS provider simply has no such switch.
+  using SetBlasThreads = void (*)(int);
+  static const auto set_blas_threads = reinterpret_cast<SetBlasThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+  if (threads > 0 && set_blas_threads != nullptr) set_blas_threads(threads);
 }
 
 }  // namespace twinpick::planner::learning::internal

@@ -92,7 +92,7 @@ torch::Tensor DiffusionInput(const torch::Tensor& poses, const std::vector<int>&
                              const torch::Tensor& condition);
 // Two TSDF grids (side^3 each) -> [1, 2, 40, 40, 40].
 torch::Tensor VolumesTensor(const std::vector<float>& scene, const std::vector<float>& target);
-// Intra-op threads.
+// Intra-op threads of LibTorch and of its BLAS (OpenBLAS workers spin beside the planner otherwise).
 void SetTorchThreads(int threads);
 // The inference default (kDefaultInferenceThreads), set once per process at the first network
 // creation; SetTorchThreads / SetNetworkThreads override it.

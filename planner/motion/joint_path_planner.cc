@@ -150,6 +150,23 @@ class JointStepMotionValidator : public ob::MotionValidator {
   double step_rad_;
 };
 
+// OMPL draws every sampler's and simplifier's seed from one process-wide sequence, so a second
+// plan in the same process would sample differently from the first. These two take the planner's
+// own seed instead: the same request gives the same roadmap and path in any process.
+class SeededJointSampler : public ob::RealVectorStateSampler {
+ public:
+  SeededJointSampler(const ob::StateSpace* space, std::uint_fast32_t seed) : ob::RealVectorStateSampler(space) {
+    rng_.setLocalSeed(seed);
+  }
+};
+class SeededPathSimplifier : public og::PathSimplifier {
+ public:
+  SeededPathSimplifier(const ob::SpaceInformationPtr& si, std::uint_fast32_t seed) : og::PathSimplifier(si) {
+    rng_.setLocalSeed(seed);
+  }
+};
+std::uint_fast32_t OmplSeed(std::uint64_t seed) { return static_cast<std::uint_fast32_t>(seed == 0 ? 1 : seed); }
+
 // LazyPRM with a separate roadmap-growing step whose milestones are checked (and marked valid)
 // up front; edges stay lazy.
 class RoadmapLazyPrm : public og::LazyPRM {
@@ -254,6 +271,9 @@ struct JointPathPlanner::Impl {
       bounds.setHigh(j, kin.q_max_rad()[j]);
     }
     space->setBounds(bounds);
+    const std::uint_fast32_t seed = OmplSeed(o.seed);
+    space->setStateSamplerAllocator(
+        [seed](const ob::StateSpace* s) { return std::make_shared<SeededJointSampler>(s, seed); });
     si = std::make_shared<ob::SpaceInformation>(space);
     checker = std::make_shared<ArmValidityChecker>(si, kin, collision, o);
     si->setStateValidityChecker(checker);
@@ -347,7 +367,7 @@ PrmResult JointPathPlanner::Plan(const Vector7d& q_from, const Vector7d& q_to) {
     // Simplify (shortcut, vertex reduction, B-spline smoothing); keep the raw path if it fails.
     if (im.options.simplify) {
       og::PathGeometric simplified = geometric;
-      og::PathSimplifier simplifier(im.si);
+      SeededPathSimplifier simplifier(im.si, OmplSeed(im.options.seed));
       if (simplifier.simplifyMax(simplified) && simplified.check()) geometric = simplified;
     }
     for (std::size_t i = 0; i < geometric.getStateCount(); ++i) path.push_back(ToVector(geometric.getState(i)));

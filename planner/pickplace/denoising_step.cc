@@ -73,10 +73,21 @@ qp::QpStatus DenoisingProblem::StepHold(const Eigen::Isometry3d& X_hold) {
 diffik::PickPlaceErrors DenoisingProblem::Polish(int max_iterations) {
   const Eigen::Isometry3d X_hold = HandPose(0);
   diffik::PickPlaceErrors e = Errors();
+  // A candidate whose worst error has not dropped by 1 % within kPolishStallWindow iterations is
+  // held by a limit or an obstacle: stop instead of spending max_iterations (the tail).
+  const auto merit = [](const diffik::PickPlaceErrors& x) { return x.max_position_m + 0.1 * x.max_rotation_rad; };
+  double best = merit(e);
+  int best_iteration = 0;
   for (int i = 0; i < max_iterations; ++i) {
     if (e.max_position_m <= kPositionTolM && e.max_rotation_rad <= kRotationTolRad) break;
     if (StepHold(X_hold) != qp::QpStatus::kOptimal) break;
     e = Errors();
+    if (merit(e) < 0.99 * best) {
+      best = merit(e);
+      best_iteration = i;
+    } else if (i - best_iteration >= kPolishStallWindow) {
+      break;
+    }
   }
   return e;
 }
@@ -84,7 +95,8 @@ diffik::PickPlaceErrors DenoisingProblem::Polish(int max_iterations) {
 qp::QpStatus DenoisingProblem::Solve(Mode mode, const Vector6d& V_W, const Eigen::Isometry3d& X_hold) {
   const bool projection = mode == Mode::kProjection;
   const diffik::PickPlaceLinearisation lin = diffik::Linearise(kin_, q_rad_);
-  qp::QpProblem p = diffik::EmptyPickPlaceQp();
+  qp::QpProblem& p = qp_;
+  diffik::ResetPickPlaceQp(&p);
 
   // Pick: follow the twist (world Jacobian, [w; v]) or hold a pose (frame task).
   const Vector6d scales = diffik::FrameTaskScales(diffik::FrameTask{}, options_);
@@ -107,7 +119,7 @@ qp::QpStatus DenoisingProblem::Solve(Mode mode, const Vector6d& V_W, const Eigen
   // Collision rows of every configuration, each query wide enough for its step.
   std::array<double, 6> threshold_m;
   for (int k = 0; k < 6; ++k) threshold_m[k] = std::max(options_.collision_activation_m, last_threshold_m_[k]);
-  diffik::SetCollisionRows(kin_, collision_, lin, options_, threshold_m, &p);
+  diffik::SetCollisionRows(kin_, collision_, lin, options_, threshold_m, &p, &clearance_);
 
   // Solve; when the corrections cannot be met this step, retry with smaller ones.
   qp::QpResult s;
@@ -121,15 +133,18 @@ qp::QpStatus DenoisingProblem::Solve(Mode mode, const Vector6d& V_W, const Eigen
     }
     if (s.status != qp::QpStatus::kOptimal) return s.status;
     if (!collision_ || !diffik::WidenCollisionThresholds(kin_, lin, options_, s.x, &threshold_m)) break;
-    diffik::SetCollisionRows(kin_, collision_, lin, options_, threshold_m, &p);
+    diffik::SetCollisionRows(kin_, collision_, lin, options_, threshold_m, &p, &clearance_);
   }
 
   // Apply: joint steps, and the object's place pose moved by xi_beta (mixed frame); remember the
-  // query distance this step's motion would have needed, with 20 % headroom.
+  // query distance this step's motion would have needed, with 20 % headroom, and lower the
+  // clearance bound by the motion (25 % headroom over the first-order displacement).
   for (int k = 0; k < 6; ++k) {
-    if (collision_ && !projection)
-      last_threshold_m_[k] = diffik::CoveringThresholdM(
-          options_, 1.2 * diffik::MaxProxyDisplacementM(kin_, lin.frames[k], s.x.segment<7>(7 * k)));
+    if (collision_) {
+      const double moved_m = diffik::MaxProxyDisplacementM(kin_, lin.frames[k], s.x.segment<7>(7 * k));
+      if (!projection) last_threshold_m_[k] = diffik::CoveringThresholdM(options_, 1.2 * moved_m);
+      clearance_.Moved(k, 1.25 * moved_m);
+    }
     q_rad_[k] += s.x.segment<7>(7 * k);
   }
   diffik::ApplyPlaceTwist(s.x.segment<6>(diffik::kPickPlaceBeta), &X_WO_beta_);

@@ -42,7 +42,8 @@ class DenoisingProblem {
   // the couplings (damping only, full correction).
   qp::QpStatus StepHold(const Eigen::Isometry3d& X_hold);
   // StepHold at the current pick TCP pose until the couplings and the place converge
-  // (1e-4 m, 1e-3 rad) or max_iterations; returns the errors.
+  // (1e-4 m, 1e-3 rad), max_iterations, or no 1 % progress in kPolishStallWindow iterations;
+  // returns the errors.
   diffik::PickPlaceErrors Polish(int max_iterations);
 
   // Errors: 0 zero (no pick target); 1, 2, 4, 5 vs the offsets; 3 the hand-object residual and
@@ -61,6 +62,7 @@ class DenoisingProblem {
   static constexpr int kNumVariables = 6 * 7 + 6;
   static constexpr double kPositionTolM = 1e-4;
   static constexpr double kRotationTolRad = 1e-3;
+  static constexpr int kPolishStallWindow = 10;
 
  private:
   enum class Mode { kTwist, kHold, kProjection };
@@ -75,12 +77,15 @@ class DenoisingProblem {
   Eigen::Isometry3d X_WO_beta_;
   diffik::PickPlaceOffsets offsets_;  // R_k (approach) and L_k (entry) of the spec
   qp::DenseQpSolver solver_;
+  qp::QpProblem qp_;  // the step's problem, rebuilt in place every solve (keeps its storage)
   int steps_ = 0;
   int failed_steps_ = 0;
   int solves_ = 0;
   // Per configuration: the collision query distance the previous step needed (steps are smooth,
   // so starting there saves most re-solves after a widening).
   std::array<double, 6> last_threshold_m_{};
+  // Per configuration: how far every pair is at least (skips queries that would find nothing).
+  diffik::CollisionClearance clearance_;
 };
 
 }  // namespace twinpick::planner::pickplace

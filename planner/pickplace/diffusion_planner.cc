@@ -4,9 +4,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <mutex>
 #include <random>
 
 #include "planner/grasp/grasp_dataset.h"
+#include "planner/parallel/parallel_for.h"
 #include "planner/pickplace/denoising_step.h"
 #include "planner/pickplace/initial_configurations.h"
 #include "planner/pickplace/place_targets.h"
@@ -76,6 +78,7 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
   motion::PickPlaceMotionOptions motion_options = o.motion;
   motion_options.target_shape = world.target_shape;
   const int K = o.denoising_steps;
+  const int threads = parallel::ResolveThreads(o.threads);
   // Seeds once per plan: above the target's top (the highest cloud point) and above the place.
   t0 = Clock::now();
   Eigen::Vector3d p_top = perception.p_target_W_m;
@@ -112,24 +115,44 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
     result.timings_s["initial_configurations"] += Since(t0);
     result.candidates += static_cast<int>(problems.size());
 
-    // Reverse process: FK -> twists (batched) -> one coupled QP per candidate.
-    t0 = Clock::now();
+    // Reverse process, each candidate on its own (the thread pool): FK -> the network's twist ->
+    // one coupled QP per step, then the polish. One noise generator per candidate, seeded in
+    // order here, so the plan does not depend on the thread count.
+    const int n = static_cast<int>(problems.size());
+    std::vector<std::uint64_t> noise_seed(problems.size());
+    for (std::uint64_t& s : noise_seed) s = rng();
+    std::vector<double> network_s(problems.size(), 0.0);
+    std::mutex twist_field_mutex;  // the test hook need not be thread-safe
+    const std::unique_ptr<learning::PoseDenoiser> denoiser =
+        request.twist_field ? nullptr : request.networks->MakeDenoiser(*volumes, bin);
     world.collision->SetIgnored(world.target_shape, GraspIgnoredLinks(), true);
-    std::vector<Eigen::Isometry3d> X_WH(problems.size());
-    for (int k = K; k >= 1; --k) {
-      for (size_t i = 0; i < problems.size(); ++i) X_WH[i] = problems[i].HandPose(0);
-      const auto t_net = Clock::now();
-      const std::vector<learning::Vector6d> V =
-          request.twist_field ? request.twist_field(X_WH, k)
-                              : request.networks->DenoisingTwists(*volumes, X_WH, k, bin, o.stochastic ? &rng : nullptr);
-      result.timings_s["denoising_network"] += Since(t_net);
-      for (size_t i = 0; i < problems.size() && i < V.size(); ++i) problems[i].StepTwist(V[i]);
-    }
-    result.timings_s["denoising"] += Since(t0);
     t0 = Clock::now();
-    for (auto& p : problems) p.Polish(o.polish_iterations);
+    parallel::ParallelFor(n, threads, [&](int i) {
+      std::mt19937_64 noise(noise_seed[i]);
+      for (int k = K; k >= 1; --k) {
+        const auto t_net = Clock::now();
+        learning::Vector6d V;
+        if (denoiser) {
+          V = denoiser->Twist(problems[i].HandPose(0), k, o.stochastic ? &noise : nullptr);
+        } else {
+          const std::lock_guard<std::mutex> lock(twist_field_mutex);
+          const std::vector<learning::Vector6d> field = request.twist_field({problems[i].HandPose(0)}, k);
+          V = field.empty() ? learning::Vector6d::Zero() : field[0];
+        }
+        network_s[i] += Since(t_net);
+        problems[i].StepTwist(V);
+      }
+    });
+    result.timings_s["denoising"] += Since(t0);
+    for (const double s : network_s) result.timings_s["denoising_network"] += s;
+    t0 = Clock::now();
+    parallel::ParallelFor(n, threads, [&](int i) { problems[i].Polish(o.polish_iterations); });
     world.collision->SetIgnored(world.target_shape, GraspIgnoredLinks(), false);
     result.timings_s["polish"] += Since(t0);
+    for (const DenoisingProblem& p : problems) {
+      result.denoising_qp_solves += p.qp_solves();
+      result.denoising_steps += p.steps();
+    }
 
     // Selection: converged, validness mask at the pick TCP voxel, pose critic, GRS sort.
     t0 = Clock::now();

@@ -38,6 +38,7 @@ void PlannerOptions::Validate() const {
     throw twin::InputError(kOptions, "validness_threshold", "must be in [0, 1]");
   if (!(critic_threshold >= 0.0 && critic_threshold <= 1.0))
     throw twin::InputError(kOptions, "critic_threshold", "must be in [0, 1]");
+  if (threads < 0 || threads > 64) throw twin::InputError(kOptions, "threads", "must be in [0, 64] (0 = all cores)");
   if (max_motion_attempts < 1 || max_motion_attempts > 256)
     throw twin::InputError(kOptions, "max_motion_attempts", "must be in [1, 256]");
   if (!(ff_quality_threshold >= 0.0 && ff_quality_threshold <= 1.0))

@@ -72,6 +72,9 @@ struct PlannerOptions {
   double critic_threshold = 0.5;     // pose critic probability of the pick pose needed to survive
   bool stochastic = true;            // add the process noise (DenoisingTwists with a generator)
   int max_motion_attempts = 8;       // survivors tried with the dense motion per bin
+  // Threads for the candidates (denoising, polish): 0 = the machine's cores. The plan is the same
+  // whatever the count (each candidate has its own noise generator, seeded from `seed`).
+  int threads = 0;
   // baseline
   double ff_quality_threshold = 0.9; // DetectFfGrasps threshold
   int baseline_max_grasps = 64;
@@ -106,7 +109,8 @@ struct PickPlaceRequest {
   const learning::GraspNetworks* networks = nullptr;
   PlannerOptions options;
   // Test hook (and the "twist field" ablation): when set, the diffusion planner takes the pick
-  // twists from here instead of GraspNetworks::DenoisingTwists; batched over the candidates.
+  // twists from here instead of GraspNetworks::DenoisingTwists; called with one candidate's pose
+  // at a time (under a lock when the candidates run on several threads).
   std::function<std::vector<learning::Vector6d>(const std::vector<Eigen::Isometry3d>& X_WH, int k)> twist_field;
   // Optional precomputed detector volumes (tests with hand-made volumes; the pipeline leaves
   // it null and the planner calls GraspNetworks::Detect).
@@ -143,6 +147,8 @@ struct PickPlaceResult {
   int place_trajectory_solves = 0;
   double trajectory_ik_s = 0.0;            // time in IK and dense trajectories (motion)
   int grs_bin_used = -1;
+  int denoising_qp_solves = 0;             // diffusion: coupled QPs of the reverse process and polish
+  int denoising_steps = 0;                 // diffusion: reverse + polish steps over all candidates
 };
 
 // The shared interface.

@@ -57,6 +57,29 @@ void BM_LearningDiffusion100StepsBatch8(benchmark::State& state) {
 }
 BENCHMARK(BM_LearningDiffusion100StepsBatch8)->Args({0, 1})->Args({1, 1})->Args({1, 2})->Unit(benchmark::kMillisecond);
 
+// The same 100 steps for 8 poses one pose at a time, as the planner's candidate threads step
+// them: arg 0 DenoisingTwists with a batch of one, 1 the folded PoseDenoiser (issue 13).
+void BM_LearningDiffusion100Steps8PosesOneByOne(benchmark::State& state) {
+  const auto nets = learning::GraspNetworks::CreateUntrained(1);
+  learning::SetNetworkThreads(1);
+  const learning::DetectorVolumes v = nets->Detect(BlobGrid(false), BlobGrid(true));
+  const auto denoiser = nets->MakeDenoiser(v, 2);
+  std::mt19937_64 rng(3);
+  for (auto _ : state) {
+    std::vector<Eigen::Isometry3d> X = nets->SampleInitialPoses(v, 8, rng);
+    for (Eigen::Isometry3d& x : X) {
+      for (int k = learning::kDiffusionSteps; k >= 1; --k) {
+        const learning::Vector6d V = state.range(0) == 0 ? nets->DenoisingTwists(v, {x}, k, 2, &rng)[0]
+                                                         : denoiser->Twist(x, k, &rng);
+        x = learning::ApplyTwist(x, V);
+      }
+    }
+    benchmark::DoNotOptimize(X);
+  }
+  learning::SetNetworkThreads(2);
+}
+BENCHMARK(BM_LearningDiffusion100Steps8PosesOneByOne)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
 // The pose critic (issue 12) on 8 poses: features (34 probes + heads) and the Eigen MLP.
 void BM_LearningPoseCritic8(benchmark::State& state) {
   const auto untrained = learning::GraspNetworks::CreateUntrained(1);

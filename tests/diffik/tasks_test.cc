@@ -163,6 +163,28 @@ TEST(CollisionRows, ProxyDisplacementBoundsTheRealMotion) {
   }
 }
 
+TEST(CollisionRows, ProxyDisplacementEqualsThePointJacobians) {
+  // The displacement field per link gives the same bound as the proxies' Jacobians times dq.
+  const auto& kin = *Cell().kin;
+  std::mt19937 rng(9);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Vector7d q = testing::RandomNearReady(kin, rng, 0.8);
+    std::uniform_real_distribution<double> u(-2e-2, 2e-2);
+    Vector7d dq;
+    for (int j = 0; j < 7; ++j) dq[j] = u(rng);
+    kinematics::ArmKinematics::Frames f;
+    kin.ComputeFrames(q, &f);
+    double reference = 0.0;
+    for (const auto& c : kin.proxies()) {
+      const Eigen::Vector3d a_W = f.X_WL[c.link] * c.a_L, b_W = f.X_WL[c.link] * c.b_L;
+      const Eigen::Matrix<double, 6, 1> Va = kin.FrameJacobian(f, c.link, a_W) * dq;
+      const double vb = (kin.PointJacobian(f, c.link, b_W) * dq).norm();
+      reference = std::max(reference, std::max(Va.tail<3>().norm(), vb) + c.radius_m * Va.head<3>().norm());
+    }
+    EXPECT_NEAR(MaxProxyDisplacementM(kin, f, dq), reference, 1e-12 + 1e-9 * reference);
+  }
+}
+
 TEST(DiffIkOptions, ValidationRejectsBadValues) {
   DiffIkOptions o;
   std::string why;

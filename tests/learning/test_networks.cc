@@ -114,6 +114,29 @@ TEST(GraspNetworks, DenoisingTwistIsStepFractionOfDisplacementPlusNoise) {
   EXPECT_THROW(nets->DenoisingTwists(v, X, 5, 3), twin::InputError);
 }
 
+TEST(GraspNetworks, PoseDenoiserGivesTheBatchTwistsForEveryStepAndBin) {
+  // The folded one-pose MLP against DenoisingTwists, without and with noise (same generator).
+  const auto nets = GraspNetworks::CreateUntrained(6);
+  const DetectorVolumes v = nets->Detect(BlobGrid(false), BlobGrid(true));
+  const auto X = SomePoses(v, 4, 3);
+  for (const int bin : {-1, 0, 2}) {
+    const auto denoiser = nets->MakeDenoiser(v, bin);
+    for (const int k : {100, 57, 1}) {
+      const auto V = nets->DenoisingTwists(v, X, k, bin);
+      std::mt19937_64 a(k), b(k);
+      const auto Vn = nets->DenoisingTwists(v, {X[1]}, k, bin, &a);
+      for (size_t i = 0; i < X.size(); ++i) {
+        const Vector6d W = denoiser->Twist(X[i], k);
+        EXPECT_LT((W - V[i]).norm(), 1e-5 * (1.0 + V[i].norm())) << "bin " << bin << " k " << k << " pose " << i;
+      }
+      EXPECT_LT((denoiser->Twist(X[1], k, &b) - Vn[0]).norm(), 1e-5 * (1.0 + Vn[0].norm()));
+    }
+  }
+  EXPECT_THROW(nets->MakeDenoiser(v, 3), twin::InputError);
+  EXPECT_THROW(nets->MakeDenoiser(v, 0)->Twist(X[0], 0), twin::InputError);
+  EXPECT_THROW(nets->MakeDenoiser(v, 0)->Twist(X[0], 101), twin::InputError);
+}
+
 TEST(GraspNetworks, SampleInitialAndGraspPoses) {
   const auto nets = GraspNetworks::CreateUntrained(4);
   const DetectorVolumes v = nets->Detect(BlobGrid(false), BlobGrid(true));

@@ -9,7 +9,9 @@
 #include <gtest/gtest.h>
 
 #include "known_grasp.h"
+#include "planner/learning/grasp_networks.h"
 #include "planner/pickplace/place_targets.h"
+#include "twin/input_error.h"
 
 namespace twinpick::planner::pickplace {
 namespace {
@@ -165,10 +167,10 @@ TEST_F(DiffusionPlannerTest, GrsBinsFallBackFromTheHighestBin) {
   std::vector<int> bins_seen;
   const Eigen::Isometry3d X_g = grasp_->X_WH;
   // The field cannot see the bin; the networks can. Use untrained networks' bins via call order:
-  // each bin is one reverse process of K calls.
+  // each bin is one reverse process of K calls per candidate.
   int calls = 0;
   r.twist_field = [&](const std::vector<Eigen::Isometry3d>& X, int k) {
-    const int pass = calls++ / r.options.denoising_steps;
+    const int pass = calls++ / (r.options.denoising_steps * r.options.batch);
     if (pass < 2) {  // bins 2 and 1: hold still far above the table (no valid voxel there)
       return std::vector<learning::Vector6d>(X.size(), learning::Vector6d::Zero());
     }
@@ -178,6 +180,36 @@ TEST_F(DiffusionPlannerTest, GrsBinsFallBackFromTheHighestBin) {
   ASSERT_TRUE(res.ok) << ToString(res.failure) << ": " << res.message;
   EXPECT_EQ(res.grs_bin_used, 0);
   EXPECT_EQ(res.candidates, 3 * r.options.batch);
+}
+
+TEST_F(DiffusionPlannerTest, SamePlanWhateverTheThreadCount) {
+  // The networks' reverse process with noise, every candidate on its own generator: 1, 2 and 3
+  // threads give the same candidates, counts and plan (issue 13).
+  const auto nets = learning::GraspNetworks::CreateUntrained(3);
+  PickPlaceRequest r = testing::SceneRequest(*fixture_);
+  r.networks = nets.get();
+  r.volumes = volumes_;
+  r.options.denoising_steps = 30;
+  r.options.ablations.validness_mask = false;  // let the untrained samples reach the motion stage
+  std::vector<PickPlaceResult> results;
+  for (const int threads : {1, 2, 3}) {
+    r.options.threads = threads;
+    results.push_back(DiffusionPlanner().Plan(r));
+  }
+  for (size_t t = 1; t < results.size(); ++t) {
+    EXPECT_EQ(results[t].ok, results[0].ok);
+    EXPECT_EQ(results[t].message, results[0].message);
+    EXPECT_EQ(results[t].candidates, results[0].candidates);
+    EXPECT_EQ(results[t].survivors, results[0].survivors);
+    EXPECT_EQ(results[t].denoising_qp_solves, results[0].denoising_qp_solves);
+    EXPECT_EQ(results[t].chosen.X_WH_pick.matrix(), results[0].chosen.X_WH_pick.matrix());
+    ASSERT_EQ(results[t].plan.size(), results[0].plan.size());
+    for (size_t i = 0; i < results[0].plan.size(); ++i)
+      ASSERT_EQ(results[t].plan[i].q_rad, results[0].plan[i].q_rad) << "knot " << i << ", run " << t;
+  }
+  EXPECT_GT(results[0].denoising_qp_solves, 0);
+  r.options.threads = -1;
+  EXPECT_THROW(DiffusionPlanner().Plan(r), twin::InputError);
 }
 
 }  // namespace

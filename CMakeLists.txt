@@ -23,15 +23,25 @@ find_package(assimp REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(OpenGL REQUIRED COMPONENTS EGL OpenGL)
 find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
 
-# Where the binaries find mjcf/ and assets/ unless TWINPICK_DATA_DIR overrides it.
+# Where the binaries find mjcf/ and assets/ unless TWINPICK_DATA_DIR overrides it, and the
+# modules loaded on first use (twin/module_loader.h) unless TWINPICK_MODULE_DIR does.
+set(TWINPICK_MODULE_DIR ${CMAKE_BINARY_DIR}/lib)
 add_compile_definitions(TWINPICK_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-                        TWINPICK_VERSION="${PROJECT_VERSION}")
+                        TWINPICK_VERSION="${PROJECT_VERSION}"
+                        TWINPICK_MODULE_DIR="${TWINPICK_MODULE_DIR}")
+# The static libraries are also linked into the modules.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 add_subdirectory(twin)
 add_subdirectory(twin/render)
 add_subdirectory(planner)
 add_subdirectory(app)
+
+# Every binary that may open a module depends on both being built.
+add_custom_target(twinpick_modules)
+add_dependencies(twinpick_modules twinpick_torch twinpick_media)
 
 if(TWINPICK_BUILD_TESTS)
   enable_testing()

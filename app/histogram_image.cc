@@ -5,11 +5,11 @@
 #include <cstdio>
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "twin/atomic_file.h"
 #include "twin/input_error.h"
+#include "twin/render/media_module.h"
 
 namespace twinpick::app {
 namespace {
@@ -127,7 +127,7 @@ std::vector<unsigned char> RenderHistogramPng(const std::vector<HistogramSeries>
   }
 
   std::vector<unsigned char> png;
-  cv::imencode(".png", img, png);
+  render::MediaModule().encode(".png", img, &png);
   return png;
 }
 

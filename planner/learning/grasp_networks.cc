@@ -197,47 +197,35 @@ std::vector<Eigen::Isometry3d> TorchGraspNetworks::SampleInitialPoses(const Dete
   return X;
 }
 
-}  // namespace internal
-
-std::unique_ptr<GraspNetworks> GraspNetworks::CreateUntrained(std::uint64_t seed) {
-  internal::SetDefaultTorchThreadsOnce();
-  return std::make_unique<internal::TorchGraspNetworks>(internal::MakeModel(seed), ModelInfo{});
+// The module's implementations of the public functions (torch_module.h).
+std::unique_ptr<GraspNetworks> CreateUntrainedNetworks(std::uint64_t seed) {
+  SetDefaultTorchThreadsOnce();
+  return std::make_unique<TorchGraspNetworks>(MakeModel(seed), ModelInfo{});
 }
 
-std::vector<Eigen::Isometry3d> SampleGraspPoses(const GraspNetworks& nets, const DetectorVolumes& volumes, int count,
-                                                int grs_bin, std::mt19937_64& rng) {
-  // K reverse steps from the step-K distribution, each applied for dt = 1.
-  std::vector<Eigen::Isometry3d> X = nets.SampleInitialPoses(volumes, count, rng);
-  for (int k = kDiffusionSteps; k >= 1; --k) {
-    const std::vector<Vector6d> V = nets.DenoisingTwists(volumes, X, k, grs_bin, &rng);
-    for (size_t i = 0; i < X.size(); ++i) X[i] = ApplyTwist(X[i], V[i], 1.0);
-  }
-  return X;
-}
-
-std::string DefaultWeightsPath() { return twin::AssetsDir() + "/models/grasp_networks.pt"; }
-
-std::vector<Vector6d> PredictDisplacements(const GraspNetworks& nets, const DetectorVolumes& volumes,
+std::vector<Vector6d> PredictDisplacementsImpl(const GraspNetworks& nets, const DetectorVolumes& volumes,
                                            const std::vector<Eigen::Isometry3d>& X_WH, int k, int grs_bin,
                                            MlpBackend backend) {
-  const auto* impl = dynamic_cast<const internal::TorchGraspNetworks*>(&nets);
+  const auto* impl = dynamic_cast<const TorchGraspNetworks*>(&nets);
   if (impl == nullptr) throw std::logic_error("PredictDisplacements: networks not created by twinpick_learning");
   return impl->PredictDisplacements(volumes, X_WH, k, grs_bin, backend == MlpBackend::kLibTorch);
 }
 
-double UpsampleConvParityMaxError(std::uint64_t seed, int kernel, int channels_in, int channels_out, int side) {
+double UpsampleConvParityMaxErrorImpl(std::uint64_t seed, int kernel, int channels_in, int channels_out, int side) {
   torch::manual_seed(seed);
   torch::NoGradGuard no_grad;
   const torch::Tensor x = torch::randn({2, channels_in, side, side, side});
   const torch::Tensor w = torch::randn({channels_out, channels_in, kernel, kernel, kernel});
   const torch::Tensor b = torch::randn({channels_out});
-  const torch::Tensor a = internal::UpsampleConvParity(x, w, b);
-  const torch::Tensor r = internal::UpsampleConvReference(x, w, b);
+  const torch::Tensor a = UpsampleConvParity(x, w, b);
+  const torch::Tensor r = UpsampleConvReference(x, w, b);
   if (a.sizes() != r.sizes()) return INFINITY;
   return (a - r).abs().max().item<double>();
 }
 
-void SetOneDnnConvolution(bool on) { internal::SetConvPath(on ? internal::ConvPath::kOneDnn : internal::ConvPath::kDefault); }
-void SetNetworkThreads(int threads) { internal::SetTorchThreads(threads); }
+void SetOneDnnConvolutionImpl(bool on) { SetConvPath(on ? ConvPath::kOneDnn : ConvPath::kDefault); }
+void SetNetworkThreadsImpl(int threads) { SetTorchThreads(threads); }
+
+}  // namespace internal
 
 }  // namespace twinpick::planner::learning

@@ -5,6 +5,9 @@
 #include <mutex>
 
 #include "planner/learning/grasp_networks.h"
+#include "planner/learning/network_checks.h"
+#include "planner/learning/trainer.h"
+#include "planner/learning/weights_file.h"
 #include "planner/learning/torch_nets.h"
 
 namespace twinpick::planner::learning::internal {
@@ -45,5 +48,22 @@ void DecodeHeads(const torch::Tensor& logits40, const torch::Tensor& embedding, 
 void HeadFeaturesAt(const DetectorVolumes& volumes, int voxel, float* out7);
 // The conditioning vector [bin one-hot 3 | scene 128]; bin < 0 or conditioning off: zeros.
 Eigen::VectorXf ConditionVector(const DetectorVolumes& volumes, int grs_bin, bool bin_conditioning);
+
+// The module's implementations of the public functions (torch_module.h), one per table entry.
+std::unique_ptr<GraspNetworks> LoadNetworksImpl(const std::string& path);
+std::unique_ptr<GraspNetworks> CreateUntrainedNetworks(std::uint64_t seed);
+void SaveNetworksImpl(const GraspNetworks& nets, const ModelInfo& info, const std::string& path);
+void SaveNetworksWithDefectImpl(const GraspNetworks& nets, const std::string& path, const WeightsFileDefect& defect);
+std::vector<Vector6d> PredictDisplacementsImpl(const GraspNetworks& nets, const DetectorVolumes& volumes,
+                                               const std::vector<Eigen::Isometry3d>& X_WH, int k, int grs_bin,
+                                               MlpBackend backend);
+double UpsampleConvParityMaxErrorImpl(std::uint64_t seed, int kernel, int channels_in, int channels_out, int side);
+void SetOneDnnConvolutionImpl(bool on);
+void SetNetworkThreadsImpl(int threads);
+TrainResult TrainImpl(const std::vector<TrainingScene>& scenes, const TrainOptions& opt, std::ostream& log,
+                      const std::atomic<bool>* stop);
+std::vector<std::string> CheckpointSceneNamesImpl(const std::string& checkpoint_path);
+LossTerms EvaluateLossesImpl(const GraspNetworks& nets, const std::vector<TrainingScene>& scenes, bool joint,
+                             bool bin_conditioning, std::uint64_t seed);
 
 }  // namespace twinpick::planner::learning::internal

@@ -436,34 +436,31 @@ double LearningRate(const TrainOptions& opt, int epoch) {
 
 }  // namespace
 
-void TrainOptions::Validate() const {
-  if (epochs < 1 || epochs > 10000) throw twin::InputError("--epochs", "", "must be in [1, 10000]");
-  if (!(val_fraction > 0.0 && val_fraction <= 0.5)) throw twin::InputError("--val-fraction", "", "must be in (0, 0.5]");
-  if (threads < 1 || threads > 64) throw twin::InputError("--threads", "", "must be in [1, 64]");
-  if (batch_scenes < 1 || batch_scenes > 64) throw twin::InputError("--batch", "", "must be in [1, 64]");
-  if (!(learning_rate > 0.0 && learning_rate < 1.0)) throw twin::InputError("--lr", "", "must be in (0, 1)");
-  if (out_path.empty()) throw twin::InputError("--out", "", "a weights file path is required");
-}
 
-std::vector<std::string> CheckpointSceneNames(const std::string& checkpoint_path) {
+namespace internal {
+std::vector<std::string> CheckpointSceneNamesImpl(const std::string& checkpoint_path) {
   if (!std::filesystem::exists(checkpoint_path)) return {};
   const Checkpoint c = LoadCheckpoint(checkpoint_path, nullptr, nullptr);
   std::vector<std::string> all = c.train_scenes;
   all.insert(all.end(), c.val_scenes.begin(), c.val_scenes.end());
   return all;
 }
+}  // namespace internal
 
-LossTerms EvaluateLosses(const GraspNetworks& nets, const std::vector<TrainingScene>& scenes, bool joint,
-                         bool bin_conditioning, std::uint64_t seed) {
+namespace internal {
+LossTerms EvaluateLossesImpl(const GraspNetworks& nets, const std::vector<TrainingScene>& scenes, bool joint,
+                             bool bin_conditioning, std::uint64_t seed) {
   const auto* impl = dynamic_cast<const internal::TorchGraspNetworks*>(&nets);
   if (impl == nullptr) throw std::logic_error("EvaluateLosses: networks not created by twinpick_learning");
   std::vector<const TrainingScene*> ptrs;
   for (const auto& s : scenes) ptrs.push_back(&s);
   return Losses(impl->model(), ptrs, joint, bin_conditioning, seed, 4);
 }
+}  // namespace internal
 
-TrainResult Train(const std::vector<TrainingScene>& scenes, const TrainOptions& opt, std::ostream& log,
-                  const std::atomic<bool>* stop) {
+namespace internal {
+TrainResult TrainImpl(const std::vector<TrainingScene>& scenes, const TrainOptions& opt, std::ostream& log,
+                      const std::atomic<bool>* stop) {
   opt.Validate();
   const auto t_start = Clock::now();
   internal::SetTorchThreads(opt.threads);
@@ -601,5 +598,6 @@ TrainResult Train(const std::vector<TrainingScene>& scenes, const TrainOptions& 
   result.wall_s = std::chrono::duration<double>(Clock::now() - t_start).count();
   return result;
 }
+}  // namespace internal
 
 }  // namespace twinpick::planner::learning

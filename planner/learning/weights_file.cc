@@ -96,15 +96,20 @@ std::string ReadScalar<std::string>(torch::serialize::InputArchive& archive, con
 
 }  // namespace
 
-void SaveGraspNetworks(const GraspNetworks& nets, const ModelInfo& info, const std::string& path) {
+namespace internal {
+void SaveNetworksImpl(const GraspNetworks& nets, const ModelInfo& info, const std::string& path) {
   Write(nets, info, path, WeightsFileDefect{});
 }
+}  // namespace internal
 
-void SaveGraspNetworksWithDefect(const GraspNetworks& nets, const std::string& path, const WeightsFileDefect& defect) {
+namespace internal {
+void SaveNetworksWithDefectImpl(const GraspNetworks& nets, const std::string& path, const WeightsFileDefect& defect) {
   Write(nets, nets.info(), path, defect);
 }
+}  // namespace internal
 
-std::unique_ptr<GraspNetworks> GraspNetworks::Load(const std::string& path) {
+namespace internal {
+std::unique_ptr<GraspNetworks> LoadNetworksImpl(const std::string& path) {
   // The file, the archive, the version, the card fields, then every tensor with its shape.
   if (!std::ifstream(path, std::ios::binary).good())
     throw twin::InputError(path, "", "weights file not found or unreadable (write one with `twinpick train`)");
@@ -160,5 +165,6 @@ std::unique_ptr<GraspNetworks> GraspNetworks::Load(const std::string& path) {
   }
   return std::make_unique<internal::TorchGraspNetworks>(std::move(model), info);
 }
+}  // namespace internal
 
 }  // namespace twinpick::planner::learning

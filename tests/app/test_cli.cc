@@ -85,6 +85,57 @@ TEST_F(CliTest, VersionAndHelp) {
   EXPECT_EQ(RunTwinpick("no-such-command").exit_code, 2);
 }
 
+// The shared libraries a run opened (the dynamic loader's own record, LD_DEBUG=files).
+bool Opened(const RunResult& r, const std::string& library) {
+  return r.output.find("file=" + library) != std::string::npos ||
+         r.output.find("/" + library) != std::string::npos;
+}
+
+TEST_F(CliTest, StartUpOpensLibTorchAndTheVideoLibrariesOnlyWhenNeeded) {
+  // --version and validate open neither module (issue 13); a diffusion plan opens LibTorch.
+  const RunResult version = RunTwinpick("--version", "LD_DEBUG=files");
+  ASSERT_EQ(version.exit_code, 0) << version.output.substr(0, 2000);
+  EXPECT_TRUE(Opened(version, "libmujoco")) << "LD_DEBUG output not seen";
+  for (const std::string lib : {"libtorch_cpu", "libopencv_videoio", "libopencv_imgcodecs", "libtwinpick_torch"})
+    EXPECT_FALSE(Opened(version, lib)) << "--version opened " << lib;
+  const fs::path plan = dir_ / "startup_plan.json";
+  twin::WriteLogJson(good_, plan.string());
+  const RunResult validate =
+      RunTwinpick("validate " + plan.string() + " --scene " + (dir_ / "scene.json").string(), "LD_DEBUG=files");
+  EXPECT_NE(validate.exit_code, 2) << validate.output.substr(validate.output.size() > 3000 ? validate.output.size() - 3000 : 0);
+  for (const std::string lib : {"libtorch_cpu", "libopencv_videoio", "libopencv_imgcodecs"})
+    EXPECT_FALSE(Opened(validate, lib)) << "validate opened " << lib;
+  const std::string frames = twin::AssetsDir() + "/bench_requests/s1_seed701";
+  const RunResult diffusion = RunTwinpick("plan --planner diffusion --scenario 1 --frames " + frames + " --threads 1 --out " +
+                                              (dir_ / "startup_diffusion.json").string(), "LD_DEBUG=files");
+  EXPECT_EQ(diffusion.exit_code, 0);
+  EXPECT_TRUE(Opened(diffusion, "libtwinpick_torch")) << "a diffusion plan must open the LibTorch module";
+}
+
+TEST_F(CliTest, PlanIsTheSameWhateverTheThreadCount) {
+  // The same frames planned with 1 and 2 candidate threads give the same trajectory; a bad
+  // count is bad input.
+  const std::string frames = twin::AssetsDir() + "/bench_requests/s3_seed702";
+  std::vector<twin::TrajectoryLog> plans;
+  for (const int threads : {1, 2}) {
+    const fs::path out = dir_ / ("threads_" + std::to_string(threads) + ".json");
+    const RunResult r = RunTwinpick("plan --planner diffusion --scenario 3 --frames " + frames + " --threads " +
+                                    std::to_string(threads) + " --out " + out.string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    plans.push_back(twin::ReadLogJson(out.string()));
+  }
+  ASSERT_EQ(plans[0].planned.size(), plans[1].planned.size());
+  for (size_t i = 0; i < plans[0].planned.size(); ++i) {
+    EXPECT_EQ(plans[0].planned[i].q_rad, plans[1].planned[i].q_rad) << "knot " << i;
+    EXPECT_EQ(plans[0].planned[i].t_s, plans[1].planned[i].t_s) << "knot " << i;
+  }
+  const RunResult bad = RunTwinpick("plan --planner diffusion --scenario 3 --frames " + frames + " --threads -1 --out " +
+                                    (dir_ / "threads_bad.json").string());
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("threads"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(dir_ / "threads_bad.json"));
+}
+
 TEST_F(CliTest, GoodPlanReplaysAndRecords) {
   const RunResult r = ReplayPlan(good_);
   // A hold plan does not place the object: the task fails (1), but the run is recorded.

@@ -1,5 +1,14 @@
 # twinpick_render: offscreen EGL rendering, sensors and video; kept apart so planner code never needs GL.
+# It links only OpenCV's core and imgproc; image files and video go through the media module.
 file(GLOB RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+list(REMOVE_ITEM RENDER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/media_module_entry.cc)
 add_library(twinpick_render STATIC ${RENDER_SOURCES})
-target_link_libraries(twinpick_render PUBLIC twinpick_twin ${OpenCV_LIBS} OpenGL::EGL OpenGL::OpenGL)
+target_link_libraries(twinpick_render PUBLIC twinpick_twin opencv_core opencv_imgproc OpenGL::EGL OpenGL::OpenGL Threads::Threads)
 target_include_directories(twinpick_render PUBLIC ${OpenCV_INCLUDE_DIRS})
+
+# twinpick_media: OpenCV's imgcodecs and videoio behind a table (media_module.h), opened on first use.
+add_library(twinpick_media MODULE media_module_entry.cc)
+target_link_libraries(twinpick_media PRIVATE opencv_core opencv_imgcodecs opencv_videoio)
+target_include_directories(twinpick_media PRIVATE ${CMAKE_SOURCE_DIR} ${OpenCV_INCLUDE_DIRS})
+set_target_properties(twinpick_media PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${TWINPICK_MODULE_DIR})
+target_link_options(twinpick_media PRIVATE -Wl,--no-undefined)

@@ -11,11 +11,11 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include "twin/atomic_file.h"
 #include "twin/input_error.h"
 #include "twin/object_json.h"
+#include "twin/render/media_module.h"
 
 namespace twinpick::render {
 namespace {
@@ -155,7 +155,7 @@ struct StagedFile {
     out = std::make_unique<twin::AtomicOutputPath>(path);
     bool ok = false;
     try {
-      ok = cv::imwrite(out->temp_path(), image);
+      ok = MediaModule().write_image(out->temp_path(), image);
     } catch (const cv::Exception& e) {
       throw std::runtime_error("cannot write image " + path + ": " + e.what());
     }
@@ -194,7 +194,7 @@ cv::Mat ReadImage(const std::string& path, int flags) {
   if (!fs::is_regular_file(path)) throw InputError(path, "", "file not found or not a regular file");
   cv::Mat image;
   try {
-    image = cv::imread(path, flags);
+    image = MediaModule().read_image(path, flags);
   } catch (const cv::Exception& e) {
     throw InputError(path, "", std::string("cannot decode image: ") + e.what());
   }
@@ -237,14 +237,14 @@ cv::Mat ReadDepth(const std::string& dir, const std::string& cam, std::string* s
   const std::string png = PathIn(dir, cam + "_depth_mm.png");
   if (fs::exists(tiff)) {
     *source = tiff;
-    const cv::Mat depth = ReadImage(tiff, cv::IMREAD_UNCHANGED);
+    const cv::Mat depth = ReadImage(tiff, kImreadUnchanged);
     if (depth.type() != CV_32FC1)
       throw InputError(tiff, "depth_m", "must be a single-channel float32 TIFF (metres along the optical axis), got " + TypeName(depth));
     return depth;
   }
   if (fs::exists(png)) {
     *source = png;
-    const cv::Mat depth_mm = ReadImage(png, cv::IMREAD_UNCHANGED);
+    const cv::Mat depth_mm = ReadImage(png, kImreadUnchanged);
     if (depth_mm.type() != CV_16UC1)
       throw InputError(png, "depth_mm", "must be a single-channel uint16 PNG (millimetres along the optical axis), got " + TypeName(depth_mm));
     cv::Mat depth_m;
@@ -351,7 +351,7 @@ SensorFrame ReadSensorFrameFiles(const std::string& dir, const std::string& came
   CheckDepthValues(f.depth_m, depth_path);
   // Mask: 16-bit labels (8-bit accepted and widened), the depth's size.
   const std::string mask_path = PathIn(dir, camera + "_mask.png");
-  cv::Mat mask = ReadImage(mask_path, cv::IMREAD_UNCHANGED);
+  cv::Mat mask = ReadImage(mask_path, kImreadUnchanged);
   if (mask.type() == CV_8UC1) mask.convertTo(mask, CV_16UC1);
   if (mask.type() != CV_16UC1)
     throw InputError(mask_path, "mask", "must be a single-channel uint16 (or 8-bit) PNG of labels, got " + TypeName(mask));
@@ -360,7 +360,7 @@ SensorFrame ReadSensorFrameFiles(const std::string& dir, const std::string& came
   // Colour: optional, BGR, the depth's size.
   const std::string rgb_path = PathIn(dir, camera + "_rgb.png");
   if (fs::exists(rgb_path)) {
-    f.rgb = ReadImage(rgb_path, cv::IMREAD_COLOR);
+    f.rgb = ReadImage(rgb_path, kImreadColor);
     CheckSize(f.rgb, f.depth_m.cols, f.depth_m.rows, rgb_path, "the depth image " + fs::path(depth_path).filename().string());
   }
   return f;

@@ -6,8 +6,6 @@
 #include <stdexcept>
 #include <system_error>
 
-#include <opencv2/imgcodecs.hpp>
-
 #include "twin/input_error.h"
 
 namespace twinpick::render {
@@ -51,12 +49,11 @@ VideoWriter::VideoWriter(const std::string& path, int width_px, int height_px, d
   output_ = std::make_unique<twin::AtomicOutputPath>(path);
   std::string tried;
   for (const std::string& codec : codecs) {
-    auto writer = std::make_unique<cv::VideoWriter>();
-    const int fourcc = cv::VideoWriter::fourcc(codec[0], codec[1], codec[2], codec[3]);
-    if (writer->open(output_->temp_path(), cv::CAP_FFMPEG, fourcc, fps, cv::Size(width_px, height_px), true) &&
-        writer->isOpened()) {
+    auto writer = MediaModule().open_video(output_->temp_path(), codec, fps, width_px, height_px);
+    if (writer) {
       writer_ = std::move(writer);
       codec_ = codec;
+      encoder_thread_ = std::thread([this] { EncodeLoop(); });
       return;
     }
     tried += (tried.empty() ? "" : ", ") + codec;
@@ -66,7 +63,43 @@ VideoWriter::VideoWriter(const std::string& path, int width_px, int height_px, d
 
 VideoWriter::~VideoWriter() {
   // Finish the encoder first; output_'s destructor then removes the uncommitted temp file.
-  if (writer_) writer_->release();
+  StopEncoding();
+  if (writer_) writer_->Release();
+}
+
+void VideoWriter::EncodeLoop() {
+  // Encode queued frames in order until stopped and drained; the first error ends the loop.
+  for (;;) {
+    cv::Mat frame;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      changed_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
+      if (queue_.empty()) return;
+      frame = std::move(queue_.front());
+      queue_.pop_front();
+    }
+    changed_.notify_all();
+    try {
+      writer_->Write(frame);
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      encode_error_ = std::current_exception();
+      queue_.clear();
+      stopping_ = true;
+      changed_.notify_all();
+      return;
+    }
+  }
+}
+
+void VideoWriter::StopEncoding() {
+  if (!encoder_thread_.joinable()) return;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+  }
+  changed_.notify_all();
+  encoder_thread_.join();
 }
 
 void VideoWriter::Write(const cv::Mat& bgr) {
@@ -76,16 +109,28 @@ void VideoWriter::Write(const cv::Mat& bgr) {
                                 std::to_string(height_px_) + ", got type " + std::to_string(bgr.type()) + " " +
                                 std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows));
   }
-  writer_->write(bgr);
+  // Wait for room in the queue, then hand over a copy (the caller reuses its buffer).
+  std::unique_lock<std::mutex> lock(mutex_);
+  changed_.wait(lock, [this] { return encode_error_ || static_cast<int>(queue_.size()) < kQueuedFrames; });
+  if (encode_error_) std::rethrow_exception(encode_error_);
+  queue_.push_back(bgr.clone());
+  lock.unlock();
+  changed_.notify_all();
   ++frames_written_;
 }
 
 void VideoWriter::Close() {
   if (closed_) return;
   closed_ = true;
-  // Finish the container; an empty video is not a result (the temp file goes with output_).
-  writer_->release();
+  // Drain the queue and finish the container; an empty video is not a result (the temp file
+  // goes with output_).
+  StopEncoding();
+  writer_->Release();
   writer_.reset();
+  if (encode_error_) {
+    output_.reset();
+    std::rethrow_exception(encode_error_);
+  }
   if (frames_written_ == 0) {
     output_.reset();
     throw std::runtime_error(path_ + ": no frames were written; no file made");
@@ -105,7 +150,7 @@ void WriteKeyframePng(const std::string& path, const cv::Mat& image) {
   if (image.empty()) throw std::invalid_argument(path + ": empty image");
   // Encode in memory, then write the bytes atomically.
   std::vector<unsigned char> png;
-  if (!cv::imencode(".png", image, png)) throw std::runtime_error(path + ": PNG encoding failed");
+  if (!MediaModule().encode(".png", image, &png)) throw std::runtime_error(path + ": PNG encoding failed");
   twin::WriteFileAtomic(path, std::string(png.begin(), png.end()));
 }
 

@@ -1,14 +1,19 @@
 #pragma once
 // MP4 video and PNG keyframes, written atomically: a temporary file next to the target is
 // renamed onto it only when complete, so no partial output is ever left behind.
+#include <condition_variable>
+#include <deque>
+#include <exception>
 #include <memory>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <opencv2/core.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "twin/atomic_file.h"
+#include "twin/render/media_module.h"
 
 namespace twinpick::render {
 
@@ -25,8 +30,11 @@ class VideoWriter {
   VideoWriter(const VideoWriter&) = delete;
   VideoWriter& operator=(const VideoWriter&) = delete;
 
-  // Append one frame: CV_8UC3 BGR, exactly width x height (else std::invalid_argument).
+  // Append one frame: CV_8UC3 BGR, exactly width x height (else std::invalid_argument). The
+  // frame is copied and encoded on the writer's own thread (at most kQueuedFrames wait), so the
+  // caller renders the next frame while this one is encoded.
   void Write(const cv::Mat& bgr);
+  static constexpr int kQueuedFrames = 4;
   // Finish the file and rename it onto path. Throws std::runtime_error (temp removed) when no
   // frame was written or the file cannot be finished; later calls do nothing.
   void Close();
@@ -44,7 +52,16 @@ class VideoWriter {
   std::string codec_;
   int frames_written_ = 0;
   bool closed_ = false;
-  std::unique_ptr<cv::VideoWriter> writer_;
+  std::unique_ptr<VideoEncoder> writer_;  // in the media module
+  // The encoding thread and its queue; an encoder error is rethrown by Write or Close.
+  void EncodeLoop();
+  void StopEncoding();
+  std::thread encoder_thread_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<cv::Mat> queue_;
+  bool stopping_ = false;
+  std::exception_ptr encode_error_;
 };
 
 // Encode image (CV_8UC1/3/4 or CV_16UC1) as PNG into path atomically (temp file + rename).

@@ -1,6 +1,7 @@
 // The public network functions, forwarded to the LibTorch module (see torch_module.h).
 #include "planner/learning/torch_module.h"
 
+#include <cstdlib>
 #include <stdexcept>
 
 #include "twin/module_loader.h"
@@ -10,6 +11,10 @@ namespace twinpick::planner::learning {
 const TorchModuleTable& TorchModule() {
   // Opened on first use; a table of another version is a build mix-up.
   static const TorchModuleTable* table = [] {
+    // LibTorch's OpenBLAS starts its worker threads when it loads and they spin for a while; the
+    // networks run on one thread by default (torch_nets.h), so start it with one unless the user
+    // said otherwise.
+    setenv("OPENBLAS_NUM_THREADS", "1", /*overwrite=*/0);
     using Entry = const TorchModuleTable* (*)();
     const auto entry = reinterpret_cast<Entry>(twin::LoadModuleEntry(kTorchModuleName, kTorchModuleEntry));
     const TorchModuleTable* t = entry();

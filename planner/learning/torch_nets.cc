@@ -212,8 +212,13 @@ void SetTorchThreads(int threads) {
   // LibTorch's BLAS (Debian's OpenBLAS, pthread build) keeps its own worker threads, which spin
   // (sched_yield) after every call beside the planner's threads: give it the same count. Looked up
   // at run time, so another BLAS provider simply has no such switch.
+  // This code runs in a module opened with RTLD_LOCAL, so OpenBLAS is found by its soname.
   using SetBlasThreads = void (*)(int);
-  static const auto set_blas_threads = reinterpret_cast<SetBlasThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+  static const auto set_blas_threads = [] {
+    void* openblas = dlopen("libopenblas.so.0", RTLD_NOW | RTLD_NOLOAD);
+    void* f = dlsym(openblas != nullptr ? openblas : RTLD_DEFAULT, "openblas_set_num_threads");
+    return reinterpret_cast<SetBlasThreads>(f);
+  }();
   if (threads > 0 && set_blas_threads != nullptr) set_blas_threads(threads);
 }
 

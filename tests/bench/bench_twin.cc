@@ -49,9 +49,10 @@ void BM_TwinPhysicsStep5Objects(benchmark::State& state) {
 }
 BENCHMARK(BM_TwinPhysicsStep5Objects)->Unit(benchmark::kMicrosecond);
 
-// Replay of the scripted pick-and-place; real-time factor = simulated s / wall s.
+// Replay of the scripted pick-and-place in a scene of range(0) objects; real-time factor =
+// simulated s / wall s.
 void ReplayBench(benchmark::State& state, bool video) {
-  const twin::Scene scene = BenchScene(3, 1);
+  const twin::Scene scene = BenchScene(static_cast<int>(state.range(0)), 1);
   auto m = twin::LoadSceneModel(scene, twin::MjcfDir());
   const auto idx = twin::CellIndex::Resolve(*m);
   auto d0 = twin::MakeData(*m);
@@ -90,8 +91,8 @@ void ReplayBench(benchmark::State& state, bool video) {
 }
 void BM_TwinReplayNoVideo(benchmark::State& state) { ReplayBench(state, false); }
 void BM_TwinReplayVideo640x480at30fps(benchmark::State& state) { ReplayBench(state, true); }
-BENCHMARK(BM_TwinReplayNoVideo)->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK(BM_TwinReplayVideo640x480at30fps)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_TwinReplayNoVideo)->ArgName("objects")->Arg(3)->Arg(5)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_TwinReplayVideo640x480at30fps)->ArgName("objects")->Arg(3)->Arg(5)->Unit(benchmark::kMillisecond)->Iterations(2);
 
 }  // namespace
 }  // namespace twinpick

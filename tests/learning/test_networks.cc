@@ -1,5 +1,6 @@
 // The grasp networks: Detect shapes, determinism, the two MLP backends, the parity-folded
 // upsampling convolution, save/load round trip and Load's input errors.
+#include <dlfcn.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -135,6 +136,22 @@ TEST(GraspNetworks, PoseDenoiserGivesTheBatchTwistsForEveryStepAndBin) {
   EXPECT_THROW(nets->MakeDenoiser(v, 3), twin::InputError);
   EXPECT_THROW(nets->MakeDenoiser(v, 0)->Twist(X[0], 0), twin::InputError);
   EXPECT_THROW(nets->MakeDenoiser(v, 0)->Twist(X[0], 101), twin::InputError);
+}
+
+TEST(GraspNetworks, OpenBlasWorkersFollowTheNetworkThreads) {
+  // LibTorch's OpenBLAS keeps spinning worker threads unless told the count (issue 13: they took
+  // 10 ms of the planner's 2-thread budget); the networks set it with their own.
+  const auto nets = GraspNetworks::CreateUntrained(1);
+  void* openblas = dlopen("libopenblas.so.0", RTLD_NOW | RTLD_NOLOAD);
+  if (openblas == nullptr) GTEST_SKIP() << "LibTorch's BLAS here is not OpenBLAS";
+  using GetThreads = int (*)();
+  const auto get = reinterpret_cast<GetThreads>(dlsym(openblas, "openblas_get_num_threads"));
+  ASSERT_NE(get, nullptr);
+  SetNetworkThreads(1);
+  EXPECT_EQ(get(), 1);
+  SetNetworkThreads(2);
+  EXPECT_EQ(get(), 2);
+  SetNetworkThreads(1);
 }
 
 TEST(GraspNetworks, SampleInitialAndGraspPoses) {

@@ -18,7 +18,7 @@ function(twinpick_test_folder folder)
   endif()
 endfunction()
 
-twinpick_test_folder(twin twinpick_planner)
+twinpick_test_folder(twin twinpick_planner twinpick_render)
 twinpick_test_folder(robot twinpick_twin)
 twinpick_test_folder(scene twinpick_twin)
 twinpick_test_folder(log twinpick_twin)

@@ -2,27 +2,20 @@
 #include "planner/learning/torch_module.h"
 
 #include <cstdlib>
-#include <stdexcept>
 
 #include "twin/module_loader.h"
 
 namespace twinpick::planner::learning {
 
 const TorchModuleTable& TorchModule() {
-  // Opened on first use; a table of another version is a build mix-up.
-  static const TorchModuleTable* table = [] {
-    // LibTorch's OpenBLAS starts its worker threads when it loads and they spin for a while; the
-    // networks run on one thread by default (torch_nets.h), so start it with one unless the user
-    // said otherwise.
+  // Opened on first use. LibTorch's OpenBLAS starts its worker threads when it loads and they spin
+  // for a while; the networks run on one thread by default (torch_nets.h), so start it with one
+  // unless the user said otherwise.
+  static const TorchModuleTable& table = [] () -> const TorchModuleTable& {
     setenv("OPENBLAS_NUM_THREADS", "1", /*overwrite=*/0);
-    using Entry = const TorchModuleTable* (*)();
-    const auto entry = reinterpret_cast<Entry>(twin::LoadModuleEntry(kTorchModuleName, kTorchModuleEntry));
-    const TorchModuleTable* t = entry();
-    if (t == nullptr || t->version != kTorchModuleVersion)
-      throw std::runtime_error(std::string("module lib") + kTorchModuleName + ".so: version mismatch (rebuild)");
-    return t;
+    return twin::OpenModuleTable<TorchModuleTable>(kTorchModuleName, kTorchModuleEntry, kTorchModuleVersion);
   }();
-  return *table;
+  return table;
 }
 
 std::unique_ptr<GraspNetworks> GraspNetworks::Load(const std::string& path) { return TorchModule().load(path); }

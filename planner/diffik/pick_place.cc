@@ -160,13 +160,10 @@ PickPlaceConfigurations SolvePickPlace(const kinematics::ArmKinematics& kin,
   PickPlaceProblem problem(kin, collision, spec, q_seed_rad, options);
   PickPlaceConfigurations out;
   // Step until all six configurations are within tolerance.
-  // A run whose worst error has not dropped by 1 % within kStallWindow iterations is blocked
-  // (a joint or collision limit holds it): stop early instead of spending max_iterations.
+  // A blocked run (StallMonitor, 30 iterations) stops early instead of spending max_iterations.
   constexpr int kStallWindow = 30;
   PickPlaceErrors e = problem.Errors();
-  const auto merit = [](const PickPlaceErrors& x) { return x.max_position_m + 0.1 * x.max_rotation_rad; };
-  double best = merit(e);
-  int best_iteration = 0;
+  StallMonitor progress(kStallWindow, e);
   for (out.iterations = 0; out.iterations < max_iterations; ++out.iterations) {
     if (e.max_position_m <= kPositionTolM && e.max_rotation_rad <= kRotationTolRad) break;
     const qp::QpStatus status = problem.Step();
@@ -175,10 +172,7 @@ PickPlaceConfigurations SolvePickPlace(const kinematics::ArmKinematics& kin,
       break;
     }
     e = problem.Errors();
-    if (merit(e) < 0.99 * best) {
-      best = merit(e);
-      best_iteration = out.iterations;
-    } else if (out.iterations - best_iteration >= kStallWindow) {
+    if (progress.Stalled(out.iterations, e)) {
       out.message = "stalled at iteration " + std::to_string(out.iterations + 1) + " (" +
                     DescribeStall(kin, collision, problem.q_rad(), e, options) + ")";
       ++out.iterations;

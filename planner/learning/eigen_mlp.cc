@@ -7,8 +7,11 @@
 namespace twinpick::planner::learning {
 
 namespace {
-// SiLU in place: x * sigmoid(x).
-void Silu(Eigen::MatrixXf& x) { x.array() = x.array() / (1.0f + (-x.array()).exp()); }
+// SiLU in place: x * sigmoid(x) (a batch matrix, or one fixed-size activation).
+template <typename Matrix>
+void Silu(Matrix& x) {
+  x.array() = x.array() / (1.0f + (-x.array()).exp());
+}
 }  // namespace
 
 Eigen::MatrixXf EigenDiffusionMlp::Forward(const Eigen::MatrixXf& poses_27xB, int k,
@@ -52,11 +55,11 @@ void FoldedDiffusionMlp::Forward(const float* pose_27, int k, float* out_6) cons
   using Hidden = Eigen::Matrix<float, kDiffusionHidden, 1>;
   const Eigen::Map<const Eigen::Matrix<float, kPoseEncodingSize, 1>> pose(pose_27);
   Hidden h = mlp_.weights[0].leftCols(kPoseEncodingSize) * pose + bias0_.col(k - 1);
-  h.array() = h.array() / (1.0f + (-h.array()).exp());
+  Silu(h);
   const size_t n = mlp_.weights.size();
   for (size_t i = 1; i + 1 < n; ++i) {
-    Hidden next = mlp_.weights[i] * h + mlp_.biases[i];
-    h.array() = next.array() / (1.0f + (-next.array()).exp());
+    h = mlp_.weights[i] * h + mlp_.biases[i];
+    Silu(h);
   }
   Eigen::Map<Eigen::Matrix<float, kDiffusionOutputSize, 1>> out(out_6);
   out = mlp_.weights[n - 1] * h + mlp_.biases[n - 1];

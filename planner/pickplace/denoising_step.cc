@@ -73,21 +73,13 @@ qp::QpStatus DenoisingProblem::StepHold(const Eigen::Isometry3d& X_hold) {
 diffik::PickPlaceErrors DenoisingProblem::Polish(int max_iterations) {
   const Eigen::Isometry3d X_hold = HandPose(0);
   diffik::PickPlaceErrors e = Errors();
-  // A candidate whose worst error has not dropped by 1 % within kPolishStallWindow iterations is
-  // held by a limit or an obstacle: stop instead of spending max_iterations (the tail).
-  const auto merit = [](const diffik::PickPlaceErrors& x) { return x.max_position_m + 0.1 * x.max_rotation_rad; };
-  double best = merit(e);
-  int best_iteration = 0;
+  // A candidate held by a limit or an obstacle stops instead of spending max_iterations (the tail).
+  diffik::StallMonitor progress(kPolishStallWindow, e);
   for (int i = 0; i < max_iterations; ++i) {
     if (e.max_position_m <= kPositionTolM && e.max_rotation_rad <= kRotationTolRad) break;
     if (StepHold(X_hold) != qp::QpStatus::kOptimal) break;
     e = Errors();
-    if (merit(e) < 0.99 * best) {
-      best = merit(e);
-      best_iteration = i;
-    } else if (i - best_iteration >= kPolishStallWindow) {
-      break;
-    }
+    if (progress.Stalled(i, e)) break;
   }
   return e;
 }

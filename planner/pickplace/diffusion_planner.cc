@@ -144,7 +144,7 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
       }
     });
     result.timings_s["denoising"] += Since(t0);
-    for (const double s : network_s) result.timings_s["denoising_network"] += s;
+    for (const double s : network_s) result.timings_s["denoising_network"] += s;  // thread time, summed
     t0 = Clock::now();
     parallel::ParallelFor(n, threads, [&](int i) { problems[i].Polish(o.polish_iterations); });
     world.collision->SetIgnored(world.target_shape, GraspIgnoredLinks(), false);

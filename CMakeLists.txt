@@ -34,9 +34,11 @@ add_compile_definitions(TWINPICK_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
 # The static libraries are also linked into the modules.
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
+add_subdirectory(common)
 add_subdirectory(twin)
 add_subdirectory(twin/render)
 add_subdirectory(planner)
+add_subdirectory(workflows)
 add_subdirectory(app)
 
 # Every binary that may open a module depends on both being built.
@@ -48,3 +50,28 @@ if(TWINPICK_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
+
+# Install: <prefix>/bin/twinpick, its modules in <prefix>/lib/twinpick, the cell and the shipped
+# assets in <prefix>/share/twinpick (found relative to the executable, twin/data_paths.h), and
+# the docs. Relocatable: the tree can be moved after installing.
+include(GNUInstallDirs)
+install(TARGETS twinpick RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS twinpick_torch twinpick_media LIBRARY DESTINATION lib/twinpick)
+install(DIRECTORY mjcf assets DESTINATION ${CMAKE_INSTALL_DATADIR}/twinpick)
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
+# A Debian package (cpack -G DEB in the build folder, docs/install.md): its dependencies are the
+# runtime packages of the libraries the program and its modules link (dpkg-shlibdeps), plus the
+# Mesa EGL driver it opens at run time.
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME twinpick)
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGE_CONTACT "twinpick developers <twinpick@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Digital twin of a Panda pick-and-place cell and its SE(3)-diffusion planner")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "libegl-mesa0, libgl1-mesa-dri, libopenblas0-pthread")
+include(CPack)

@@ -3,8 +3,8 @@
 #include <memory>
 
 #include "app/commands.h"
-#include "app/datagen.h"
-#include "twin/input_error.h"
+#include "workflows/datagen/datagen.h"
+#include "common/input_error.h"
 
 namespace twinpick::app {
 namespace {
@@ -19,7 +19,7 @@ void ParseShard(const std::string& text, int* index, int* count) {
     *count = std::stoi(text.substr(slash + 1), &used_n);
     if (used_i != slash || used_n != text.size() - slash - 1) throw std::invalid_argument("trailing characters");
   } catch (const std::exception&) {
-    throw twin::InputError("--shard", "shard", "must be i/N (e.g. 0/4), got '" + text + "'");
+    throw twinpick::InputError("--shard", "shard", "must be i/N (e.g. 0/4), got '" + text + "'");
   }
 }
 

@@ -6,8 +6,8 @@
 #include <iostream>
 
 #include "app/commands.h"
-#include "app/replay_pipeline.h"
-#include "app/scene_planning.h"
+#include "workflows/validation/replay_pipeline.h"
+#include "workflows/evaluation/scene_planning.h"
 #include "twin/data_paths.h"
 #include "twin/object_catalog.h"
 

@@ -2,10 +2,10 @@
 #include <iostream>
 
 #include "app/commands.h"
-#include "app/eval_merge.h"
-#include "app/evaluation.h"
-#include "app/replay_pipeline.h"
-#include "twin/input_error.h"
+#include "workflows/evaluation/eval_merge.h"
+#include "workflows/evaluation/evaluation.h"
+#include "workflows/validation/replay_pipeline.h"
+#include "common/input_error.h"
 
 namespace twinpick::app {
 
@@ -57,10 +57,13 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
                   "descriptors (default: the shipped held-out set), e.g. assets/objects/wide/catalog.json or "
                   "assets/objects/ycb_shared.json");
   cmd->add_option("--merge", *merge, "join these evaluation folders into --out instead of running")->expected(1, -1);
-  cmd->callback([config, shard, merge, &exit_code]() {
+  auto allow_mismatch = std::make_shared<bool>(false);
+  cmd->add_flag("--allow-provenance-mismatch", *allow_mismatch,
+                "--merge: join folders written by different builds or with different weights / objects (noted in the table)");
+  cmd->callback([config, shard, merge, allow_mismatch, &exit_code]() {
     if (!merge->empty()) {
-      if (config->out_dir.empty()) throw twin::InputError("--out", "out", "--merge needs --out, the merged folder");
-      const auto groups = MergeEvaluations(*merge);
+      if (config->out_dir.empty()) throw twinpick::InputError("--out", "out", "--merge needs --out, the merged folder");
+      const auto groups = MergeEvaluations(*merge, *allow_mismatch);
       WriteMergedResults(config->out_dir, groups);
       std::cout << SummaryTableHeader();
       for (const auto& g : groups)

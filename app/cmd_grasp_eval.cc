@@ -3,10 +3,12 @@
 #include <memory>
 
 #include "app/commands.h"
-#include "app/grasp_evaluation.h"
-#include "app/replay_pipeline.h"
+#include "workflows/evaluation/grasp_eval_merge.h"
+#include "workflows/evaluation/grasp_evaluation.h"
+#include "workflows/evaluation/evaluation.h"
+#include "workflows/validation/replay_pipeline.h"
 #include "planner/learning/grasp_networks.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::app {
 
@@ -18,9 +20,12 @@ void RegisterGraspEvalCommand(CLI::App& app, int& exit_code) {
       "detect, and ONE grasp is tried with the floating 2F-85 (no arm): ff = the best FF grasp by quality;\n"
       "diffusion = --samples poses per GRS bin from the highest bin down, kept when the TCP voxel's validness\n"
       ">= 0.5, the highest predicted GRS wins. Writes OUT/results.md, OUT/results.json; OUT/checkpoint.jsonl\n"
-      "resumes the same command. Exit 0 when it ran (whatever the success rate), 2 bad input. docs/grasp_eval.md");
+      "resumes the same command. --shard i/N runs the scenes k with k % N == i; join the shards with\n"
+      "twinpick grasp-eval --merge DIR... --out OUT. Exit 0 when it ran (whatever the success rate), 2 bad input.\n"
+      "docs/grasp_eval.md, docs/cluster.md");
   auto config = std::make_shared<GraspEvalConfig>();
-  cmd->add_option("--detector", config->detector, "ff or diffusion")->required();
+  config->detector.clear();
+  cmd->add_option("--detector", config->detector, "ff or diffusion (required unless --merge)");
   cmd->add_option("--scenes", config->scenes, "number of scenes M, in [1, 100000]")->capture_default_str();
   cmd->add_option("--seed", config->seed, "first scene seed S")->capture_default_str();
   cmd->add_option("--weights", config->weights, "network weights (default: assets/models/grasp_networks.pt)");
@@ -39,16 +44,40 @@ void RegisterGraspEvalCommand(CLI::App& app, int& exit_code) {
                   "diffusion: per scene, try this many unmasked top-bin samples in the floating hand and report the "
                   "masks' precision / recall, in [0, 64]")
       ->capture_default_str();
-  cmd->callback([config, &exit_code]() {
+  auto shard = std::make_shared<std::string>("0/1");
+  cmd->add_option("--shard", *shard, "i/N: this run does the scenes k with k % N == i")->capture_default_str();
+  auto merge = std::make_shared<std::vector<std::string>>();
+  cmd->add_option("--merge", *merge, "join these shard folders into --out instead of running")->expected(1, -1);
+  auto allow_mismatch = std::make_shared<bool>(false);
+  cmd->add_flag("--allow-provenance-mismatch", *allow_mismatch,
+                "--merge: join folders written by different builds or with different weights / objects");
+  cmd->callback([config, shard, merge, allow_mismatch, &exit_code]() {
+    if (!merge->empty()) {
+      const GraspEvalMergeSummary m = MergeGraspEvaluations(*merge, config->out_dir, *allow_mismatch);
+      std::cout << "twinpick grasp-eval: merged " << m.shards << " of " << m.shard_count << " shard(s), " << m.trials
+                << " scene(s)" << (m.complete ? "" : " (INCOMPLETE)") << " into " << config->out_dir << "/results.md\n";
+      exit_code = kExitOk;
+      return;
+    }
+    // --merge needs no --detector (the shards' results say what ran); a run does.
+    if (config->detector.empty()) throw twinpick::InputError("--detector", "detector", "is required: ff or diffusion");
+    {
+      EvaluationConfig parsed;
+      ParseShard(*shard, &parsed);
+      config->shard_index = parsed.shard_index;
+      config->shard_count = parsed.shard_count;
+    }
     if (config->untrained_seed < -1) {
-      throw twin::InputError("--untrained-seed", "untrained_seed", "must be >= 0");
+      throw twinpick::InputError("--untrained-seed", "untrained_seed", "must be >= 0");
     }
     if (config->Untrained() && !config->weights.empty()) {
-      throw twin::InputError("--untrained-seed", "untrained_seed", "cannot be combined with --weights");
+      throw twinpick::InputError("--untrained-seed", "untrained_seed", "cannot be combined with --weights");
     }
     if (config->out_dir.empty()) {
       config->out_dir = DefaultRecordingsDir() + "/grasp-eval-" + config->detector + "-s" + std::to_string(config->seed) +
                         "-m" + std::to_string(config->scenes);
+      if (config->shard_count > 1)
+        config->out_dir += "-shard" + std::to_string(config->shard_index) + "of" + std::to_string(config->shard_count);
     }
     config->Validate();
 

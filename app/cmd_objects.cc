@@ -6,7 +6,7 @@
 
 #include "app/commands.h"
 #include "twin/data_paths.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 #include "twin/object_generator.h"
 #include "twin/wide_object_set.h"
 
@@ -34,7 +34,7 @@ void RegisterObjectsCommand(CLI::App& app, int& exit_code) {
       if (wide) twin::WriteWideObjectAssets(dir, print);
       else twin::WriteObjectAssets(dir, print);
       exit_code = kExitOk;
-    } catch (const twin::InputError& e) {
+    } catch (const twinpick::InputError& e) {
       std::cerr << "error: " << e.what() << "\n";
       exit_code = kExitBadInput;
     }

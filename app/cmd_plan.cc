@@ -3,12 +3,12 @@
 #include <iostream>
 
 #include "app/commands.h"
-#include "app/scene_planning.h"
-#include "app/sensor_capture.h"
+#include "workflows/evaluation/scene_planning.h"
+#include "workflows/validation/sensor_capture.h"
 #include "planner/pickplace/pick_place_planner.h"
 #include "twin/data_paths.h"
 #include "twin/given_scene_settle.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 #include "twin/object_catalog.h"
 #include "twin/render/frame_io.h"
 #include "twin/trajectory_log_io.h"
@@ -26,11 +26,11 @@ struct PlanFlags {
 // Plan from a frames folder (docs/frames_format.md): no scene, no ground truth.
 ScenePlan PlanFromFrames(const PlanFlags& flags) {
   if (flags.planner != "diffusion" && flags.planner != "baseline")
-    throw twin::InputError("--planner", "planner",
+    throw twinpick::InputError("--planner", "planner",
                            "--frames plans with a perception planner (diffusion or baseline); '" + flags.planner +
                                "' plans from ground truth, which a frames folder does not hold");
   if (flags.scenario < 1 || flags.scenario > 3)
-    throw twin::InputError("--scenario", "scenario", "must be 1, 2 or 3 (the cell's static layout), got " +
+    throw twinpick::InputError("--scenario", "scenario", "must be 1, 2 or 3 (the cell's static layout), got " +
                                                          std::to_string(flags.scenario));
   // Read and check everything before planning.
   const render::TargetSpec target = render::ReadTargetSpec(flags.frames);
@@ -86,7 +86,7 @@ void RegisterPlanCommand(CLI::App& app, int& exit_code) {
   cmd->callback([flags, &exit_code]() {
     ScenePlan plan;
     if (!flags->frames.empty()) {
-      if (!flags->scene.empty()) throw twin::InputError("--frames", "frames", "give --frames or --scene, not both");
+      if (!flags->scene.empty()) throw twinpick::InputError("--frames", "frames", "give --frames or --scene, not both");
       std::cerr << "twinpick plan: planner " << flags->planner << " from frames " << flags->frames << ", scenario "
                 << flags->scenario << " cell\n";
       plan = PlanFromFrames(*flags);
@@ -96,7 +96,7 @@ void RegisterPlanCommand(CLI::App& app, int& exit_code) {
         scene = twin::LoadSettledSceneJson(flags->scene, twin::MjcfDir());
       } else {
         if (flags->scenario < 1 || flags->scenario > 3)
-          throw twin::InputError("--scenario", "scenario", "must be 1, 2 or 3, got " + std::to_string(flags->scenario));
+          throw twinpick::InputError("--scenario", "scenario", "must be 1, 2 or 3, got " + std::to_string(flags->scenario));
         const auto catalog = twin::LoadObjectCatalog(twin::AssetsDir() + "/objects/catalog.json");
         scene = twin::GenerateScene(flags->scenario, flags->seed, catalog, twin::MjcfDir());
       }

@@ -5,15 +5,15 @@
 #include <memory>
 
 #include "app/commands.h"
-#include "app/plan_input.h"
-#include "app/preflight_report.h"
-#include "app/scene_planning.h"
-#include "app/validation_pipeline.h"
-#include "app/validation_report.h"
+#include "workflows/validation/plan_input.h"
+#include "workflows/validation/preflight_report.h"
+#include "workflows/evaluation/scene_planning.h"
+#include "workflows/validation/validation_pipeline.h"
+#include "workflows/validation/validation_report.h"
 #include "twin/atomic_file.h"
 #include "twin/data_paths.h"
 #include "twin/given_scene_settle.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 #include "twin/object_catalog.h"
 #include "twin/run_dir.h"
 
@@ -53,12 +53,12 @@ void RegisterPreflightCommand(CLI::App& app, int& exit_code) {
     flags->options.Validate();
     CheckPlannerName(flags->planner);
     if (flags->scene.empty() && flags->scenario == 0 && flags->plan.empty())
-      throw twin::InputError("--scene", "scene", "give --scene FILE, or --scenario N --seed S, or --plan P");
+      throw twinpick::InputError("--scene", "scene", "give --scene FILE, or --scenario N --seed S, or --plan P");
     if (!flags->scene.empty() && flags->scenario != 0)
-      throw twin::InputError("--scenario", "scenario", "give either --scene or --scenario/--seed, not both");
+      throw twinpick::InputError("--scenario", "scenario", "give either --scene or --scenario/--seed, not both");
     const std::filesystem::path out_dir = std::filesystem::absolute(flags->out).parent_path();
     if (!std::filesystem::is_directory(out_dir))
-      throw twin::InputError("--out", "out", "directory " + out_dir.string() + " does not exist");
+      throw twinpick::InputError("--out", "out", "directory " + out_dir.string() + " does not exist");
     std::unique_ptr<PlanInput> input;
     if (!flags->plan.empty()) input = std::make_unique<PlanInput>(LoadPlanFile(flags->plan));
     twin::Scene scene;

@@ -2,7 +2,7 @@
 #include <iostream>
 
 #include "app/commands.h"
-#include "app/replay_pipeline.h"
+#include "workflows/validation/replay_pipeline.h"
 #include "twin/trajectory_log_io.h"
 
 namespace twinpick::app {

@@ -8,7 +8,7 @@
 #include "twin/cell_model.h"
 #include "twin/data_paths.h"
 #include "twin/gripper_state.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 #include "twin/object_catalog.h"
 #include "twin/pose_estimate.h"
 #include "twin/render/depth_noise.h"
@@ -55,7 +55,7 @@ void RegisterSceneCommand(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->callback([flags, &exit_code]() {
     if (flags->scenario < 1 || flags->scenario > 3)
-      throw twin::InputError("--scenario", "scenario", "must be 1, 2 or 3, got " + std::to_string(flags->scenario));
+      throw twinpick::InputError("--scenario", "scenario", "must be 1, 2 or 3, got " + std::to_string(flags->scenario));
     const render::DepthNoiseModel noise = render::DepthNoiseByName(flags->depth_noise);
     const twin::PoseErrorModel pose_error = twin::ParsePoseErrorModel(flags->pose_error);
     // Generate and settle.

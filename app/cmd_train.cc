@@ -17,7 +17,7 @@
 #include "planner/learning/trainer.h"
 #include "planner/learning/validation.h"
 #include "twin/atomic_file.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::app {
 
@@ -69,10 +69,10 @@ int RunTrain(TrainFlags& f) {
   opt.out_path = f.out;
   opt.checkpoint_path = f.checkpoint;
   opt.Validate();
-  if (f.max_scenes < 0) throw twin::InputError("--max-scenes", "", "must be >= 0 (0: all)");
+  if (f.max_scenes < 0) throw twinpick::InputError("--max-scenes", "", "must be >= 0 (0: all)");
   const fs::path out_dir = fs::path(f.out).parent_path();
   if (!out_dir.empty() && !fs::is_directory(out_dir))
-    throw twin::InputError("--out", "", "folder '" + out_dir.string() + "' does not exist");
+    throw twinpick::InputError("--out", "", "folder '" + out_dir.string() + "' does not exist");
 
   // The scene files: the checkpoint's when resuming, else the folder's (first --max-scenes).
   std::vector<std::string> files = planner::grasp::ListGraspSamples(f.data);
@@ -87,7 +87,7 @@ int RunTrain(TrainFlags& f) {
   } else if (f.max_scenes > 0 && static_cast<int>(files.size()) > f.max_scenes) {
     files.resize(f.max_scenes);
   }
-  if (files.size() < 2) throw twin::InputError(f.data, "", "needs at least 2 scene samples (*.tpgs), found " +
+  if (files.size() < 2) throw twinpick::InputError(f.data, "", "needs at least 2 scene samples (*.tpgs), found " +
                                                               std::to_string(files.size()));
   std::vector<learning::TrainingScene> scenes;
   scenes.reserve(files.size());
@@ -135,7 +135,7 @@ int RunTrain(TrainFlags& f) {
     std::vector<learning::TrainingScene> held;
     for (const std::string& file : planner::grasp::ListGraspSamples(f.val_data))
       held.push_back(learning::MakeTrainingScene(planner::grasp::ReadGraspSample(file), fs::path(file).filename().string()));
-    if (held.empty()) throw twin::InputError(f.val_data, "--val-data", "holds no scene samples (*.tpgs)");
+    if (held.empty()) throw twinpick::InputError(f.val_data, "--val-data", "holds no scene samples (*.tpgs)");
     std::vector<const learning::TrainingScene*> held_ptr;
     for (const auto& s : held) held_ptr.push_back(&s);
     const learning::ValidationFigures held_fig =
@@ -183,7 +183,7 @@ void RegisterTrainCommand(CLI::App& app, int& exit_code) {
   cmd->callback([f, &exit_code] {
     try {
       exit_code = RunTrain(*f);
-    } catch (const twin::InputError& e) {
+    } catch (const twinpick::InputError& e) {
       std::cerr << "error: " << e.what() << "\n";
       exit_code = kExitBadInput;
     }

@@ -4,9 +4,9 @@
 #include <memory>
 
 #include "app/commands.h"
-#include "app/plan_input.h"
-#include "app/validation_pipeline.h"
-#include "app/validation_report.h"
+#include "workflows/validation/plan_input.h"
+#include "workflows/validation/validation_pipeline.h"
+#include "workflows/validation/validation_report.h"
 
 namespace twinpick::app {
 

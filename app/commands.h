@@ -3,7 +3,12 @@
 // (0 ok, 1 task failed / plan rejected, 2 bad input).
 #include <CLI/CLI.hpp>
 
+namespace twinpick::workflows {}
+
 namespace twinpick::app {
+
+// The commands drive the workflow libraries (workflows/): their names are used unqualified.
+using namespace twinpick::workflows;
 
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitTaskFailed = 1;
@@ -20,5 +25,6 @@ void RegisterTrainCommand(CLI::App& app, int& exit_code);
 void RegisterGraspEvalCommand(CLI::App& app, int& exit_code);
 void RegisterValidateCommand(CLI::App& app, int& exit_code);
 void RegisterPreflightCommand(CLI::App& app, int& exit_code);
+void RegisterSubmitCommand(CLI::App& app, int& exit_code);
 
 }  // namespace twinpick::app

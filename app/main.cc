@@ -5,7 +5,8 @@
 #include <CLI/CLI.hpp>
 
 #include "app/commands.h"
-#include "twin/input_error.h"
+#include "common/build_info.h"
+#include "common/input_error.h"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -16,7 +17,9 @@ int main(int argc, char** argv) {
       "             twinpick scene --help  (make a scene and its camera images)\n"
       "             twinpick replay --help (execute a plan file in the twin)\n\n"
       "Exit codes: 0 success, 1 task failed / plan rejected, 2 bad input."};
-  app.set_version_flag("--version", std::string("twinpick ") + TWINPICK_VERSION);
+  const twinpick::BuildInfo& build = twinpick::GetBuildInfo();
+  app.set_version_flag("--version", std::string("twinpick ") + build.version + " (commit " + build.git_commit + ", " +
+                                        build.build_type + " build)");
   app.require_subcommand(1);
 
   // Subcommands register themselves and store their exit code.
@@ -32,13 +35,14 @@ int main(int argc, char** argv) {
   twinpick::app::RegisterGraspEvalCommand(app, exit_code);
   twinpick::app::RegisterValidateCommand(app, exit_code);
   twinpick::app::RegisterPreflightCommand(app, exit_code);
+  twinpick::app::RegisterSubmitCommand(app, exit_code);
 
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : twinpick::app::kExitBadInput;
-  } catch (const twinpick::twin::InputError& e) {
+  } catch (const twinpick::InputError& e) {
     std::cerr << "twinpick: error: " << e.what() << "\n";
     return twinpick::app::kExitBadInput;
   } catch (const std::exception& e) {

@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "twin/cell_names.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::twin {
 namespace {

@@ -7,7 +7,7 @@
 
 #include "twin/gravity_compensation.h"
 #include "twin/gripper_state.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 #include "twin/trajectory_reference.h"
 
 namespace twinpick::twin {

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "twin/cell_model.h"
-#include "twin/trajectory.h"
+#include "common/trajectory.h"
 #include "twin/trajectory_log.h"
 #include "twin/trajectory_reference.h"
 

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "twin/floating_hand_model.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::twin {
 namespace {

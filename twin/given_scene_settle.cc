@@ -3,7 +3,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "twin/input_error.h"
+#include "common/input_error.h"
 #include "twin/scene_settle.h"
 
 namespace twinpick::twin {

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "twin/input_error.h"
+#include "common/input_error.h"
 #include "twin/scene.h"
 #include "twin/scene_mjcf.h"
 

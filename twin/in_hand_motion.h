@@ -12,7 +12,7 @@
 
 #include "twin/cell_model.h"
 #include "twin/object_catalog.h"
-#include "twin/trajectory.h"
+#include "common/trajectory.h"
 #include "twin/trajectory_log.h"
 
 namespace twinpick::twin {

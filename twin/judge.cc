@@ -5,7 +5,7 @@
 
 #include <Eigen/Geometry>
 
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::twin {
 namespace {

@@ -7,7 +7,7 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
-#include "twin/input_error.h"
+#include "common/input_error.h"
 #include "twin/mesh_build.h"
 
 namespace twinpick::twin {

@@ -11,21 +11,23 @@
 #include <stdexcept>
 #include <vector>
 
+#include "twin/data_paths.h"
+
 namespace twinpick::twin {
 namespace {
 
 std::vector<std::string> ModuleFolders() {
+  // The environment, then an installed copy's <prefix>/lib/twinpick, then the build tree's.
   std::vector<std::string> folders;
   const char* env = std::getenv("TWINPICK_MODULE_DIR");
   if (env != nullptr && env[0] != '\0') folders.push_back(env);
-  folders.push_back(TWINPICK_MODULE_DIR);
-  // An installed copy: <prefix>/bin/twinpick finds <prefix>/lib/twinpick.
-  char exe[PATH_MAX];
-  const ssize_t n = readlink("/proc/self/exe", exe, sizeof(exe) - 1);
-  if (n > 0) {
-    exe[n] = '\0';
-    folders.push_back((std::filesystem::path(exe).parent_path().parent_path() / "lib" / "twinpick").string());
+  const std::string bin = ExecutableDir();
+  if (!bin.empty()) {
+    const std::filesystem::path installed = std::filesystem::path(bin).parent_path() / "lib" / "twinpick";
+    std::error_code ec;
+    if (std::filesystem::is_directory(installed, ec)) folders.push_back(installed.string());
   }
+  folders.push_back(TWINPICK_MODULE_DIR);
   return folders;
 }
 

@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "twin/data_paths.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 #include "twin/mesh_io.h"
 #include "twin/object_json.h"
 

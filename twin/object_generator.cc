@@ -10,7 +10,7 @@
 
 #include "twin/atomic_file.h"
 #include "twin/household_shapes.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 #include "twin/mesh_build.h"
 #include "twin/mesh_io.h"
 #include "twin/scene_random.h"

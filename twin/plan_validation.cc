@@ -5,7 +5,7 @@
 #include <stdexcept>
 
 #include "twin/cell_names.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::twin {
 namespace {

@@ -6,7 +6,7 @@
 #include <mujoco/mujoco.h>
 
 #include "twin/cell_model.h"
-#include "twin/trajectory.h"
+#include "common/trajectory.h"
 
 namespace twinpick::twin {
 

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "twin/cell_names.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 #include "twin/mujoco_handles.h"
 #include "twin/scene.h"
 #include "twin/scene_mjcf.h"

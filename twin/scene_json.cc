@@ -6,7 +6,7 @@
 
 #include "twin/atomic_file.h"
 #include "twin/data_paths.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 #include "twin/object_json.h"
 #include "twin/scene.h"
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "twin/trajectory.h"
+#include "common/trajectory.h"
 
 namespace twinpick::twin {
 

@@ -9,7 +9,7 @@
 #include <system_error>
 
 #include "twin/atomic_file.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::twin {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::twin {
 namespace {

@@ -5,7 +5,7 @@
 #include <array>
 #include <vector>
 
-#include "twin/trajectory.h"
+#include "common/trajectory.h"
 
 namespace twinpick::twin {
 

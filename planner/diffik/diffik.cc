@@ -5,7 +5,7 @@
 
 #include "planner/diffik/limits.h"
 #include "planner/diffik/tasks.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::diffik {
 namespace {
@@ -54,7 +54,7 @@ StepResult SolveStep(const kinematics::ArmKinematics& kin, const kinematics::Col
                      const Vector7d& q_rad, const FrameTask& task, const Vector7d& q_posture_rad,
                      const DiffIkOptions& options, qp::DenseQpSolver& solver) {
   std::string why;
-  if (!options.IsValid(&why)) throw twin::InputError("DiffIkOptions", "", why);
+  if (!options.IsValid(&why)) throw twinpick::InputError("DiffIkOptions", "", why);
   StepResult r;
   // Current TCP pose, its Jacobian, the errors before the step.
   kinematics::ArmKinematics::Frames frames;
@@ -100,9 +100,9 @@ IkResult SolvePoseIk(const kinematics::ArmKinematics& kin, const kinematics::Col
                      const DiffIkOptions& options, double position_tol_m, double rotation_tol_rad,
                      int max_iterations) {
   std::string why;
-  if (!options.IsValid(&why)) throw twin::InputError("DiffIkOptions", "", why);
+  if (!options.IsValid(&why)) throw twinpick::InputError("DiffIkOptions", "", why);
   if (!(position_tol_m > 0.0) || !(rotation_tol_rad > 0.0) || max_iterations < 1)
-    throw twin::InputError("SolvePoseIk", "tolerances", "tolerances must be > 0 and max_iterations >= 1");
+    throw twinpick::InputError("SolvePoseIk", "tolerances", "tolerances must be > 0 and max_iterations >= 1");
   IkResult r;
   r.q_rad = q_seed_rad;
   FrameTask task;

@@ -7,7 +7,7 @@
 #include "planner/diffik/limits.h"
 #include "planner/diffik/pick_place_terms.h"
 #include "planner/diffik/tasks.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::diffik {
 
@@ -29,7 +29,7 @@ PickPlaceProblem::PickPlaceProblem(const kinematics::ArmKinematics& kin, const k
     : kin_(kin), collision_(collision), spec_(spec), options_(options), q_posture_rad_(q_seed_rad), offsets_(spec) {
   ValidatePickPlaceInputs(options, spec, true);
   for (const auto& q : q_seed_rad)
-    if (!q.allFinite()) throw twin::InputError("SolvePickPlace", "q_seed_rad", "must be finite");
+    if (!q.allFinite()) throw twinpick::InputError("SolvePickPlace", "q_seed_rad", "must be finite");
   q_rad_ = q_seed_rad;
   X_WO_beta_ = kin.TcpPose(q_seed_rad[3]) * spec.X_WH_pick.inverse() * spec.X_WO_pick;
 }
@@ -156,7 +156,7 @@ PickPlaceConfigurations SolvePickPlace(const kinematics::ArmKinematics& kin,
                                        const PickPlaceSpec& spec, const std::array<Vector7d, 6>& q_seed_rad,
                                        const DiffIkOptions& options, int max_iterations) {
   constexpr double kPositionTolM = 1e-4, kRotationTolRad = 1e-3;
-  if (max_iterations < 1) throw twin::InputError("SolvePickPlace", "max_iterations", "must be >= 1");
+  if (max_iterations < 1) throw twinpick::InputError("SolvePickPlace", "max_iterations", "must be >= 1");
   PickPlaceProblem problem(kin, collision, spec, q_seed_rad, options);
   PickPlaceConfigurations out;
   // Step until all six configurations are within tolerance.

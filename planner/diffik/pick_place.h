@@ -24,7 +24,7 @@ class PickPlaceProblem {
  public:
   // All six configurations start at q_seed; the object's place pose starts where the hand at
   // q_seed would carry it with the spec's grasp: X_WO_beta = X_WH(q_seed) X_WH_pick^-1 X_WO_pick.
-  // Throws twin::InputError on invalid options or spec.
+  // Throws twinpick::InputError on invalid options or spec.
   PickPlaceProblem(const kinematics::ArmKinematics& kin, const kinematics::CollisionModel* collision,
                    const PickPlaceSpec& spec, const Vector7d& q_seed_rad, const DiffIkOptions& options);
   // Each configuration starts at (and its posture term pulls toward) its own seed; the object's

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "planner/diffik/tasks.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::diffik {
 namespace {
@@ -33,15 +33,15 @@ bool FinitePose(const Eigen::Isometry3d& X) {
 
 void ValidatePickPlaceInputs(const DiffIkOptions& options, const PickPlaceSpec& spec, bool check_pick_pose) {
   std::string why;
-  if (!options.IsValid(&why)) throw twin::InputError("DiffIkOptions", "", why);
+  if (!options.IsValid(&why)) throw twinpick::InputError("DiffIkOptions", "", why);
   if ((check_pick_pose && !FinitePose(spec.X_WH_pick)) || !FinitePose(spec.X_WO_pick) || !FinitePose(spec.X_WO_place))
-    throw twin::InputError("PickPlaceSpec", check_pick_pose ? "X_WH_pick/X_WO_pick/X_WO_place" : "X_WO_pick/X_WO_place",
+    throw twinpick::InputError("PickPlaceSpec", check_pick_pose ? "X_WH_pick/X_WO_pick/X_WO_place" : "X_WO_pick/X_WO_place",
                            "poses must be finite rigid transforms");
   if (!(std::isfinite(spec.approach_back_m) && spec.approach_back_m >= 0.0 && std::isfinite(spec.entry_up_m) &&
         spec.entry_up_m >= 0.0))
-    throw twin::InputError("PickPlaceSpec", "approach_back_m/entry_up_m", "offsets must be finite and >= 0");
+    throw twinpick::InputError("PickPlaceSpec", "approach_back_m/entry_up_m", "offsets must be finite and >= 0");
   if (!(spec.region_half_extent_m.allFinite() && spec.region_half_extent_m.minCoeff() >= 0.0))
-    throw twin::InputError("PickPlaceSpec", "region_half_extent_m", "half extents must be finite and >= 0");
+    throw twinpick::InputError("PickPlaceSpec", "region_half_extent_m", "half extents must be finite and >= 0");
 }
 
 PickPlaceOffsets::PickPlaceOffsets(const PickPlaceSpec& spec) {

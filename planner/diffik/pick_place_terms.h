@@ -54,7 +54,7 @@ class StallMonitor {
   int best_iteration_ = 0;
 };
 
-// Throws twin::InputError for invalid options, non-rigid poses (X_WH_pick only when
+// Throws twinpick::InputError for invalid options, non-rigid poses (X_WH_pick only when
 // check_pick_pose), negative or non-finite offsets, or a bad region.
 void ValidatePickPlaceInputs(const DiffIkOptions& options, const PickPlaceSpec& spec, bool check_pick_pose);
 

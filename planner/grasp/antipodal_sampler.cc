@@ -11,7 +11,7 @@
 #include "planner/grasp/gripper_boxes.h"
 #include "planner/grasp/mesh_bvh.h"
 #include "planner/grasp/surface_sampler.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::grasp {
 namespace {
@@ -20,17 +20,17 @@ constexpr char kSource[] = "SampleAntipodalGrasps";
 
 // Throws InputError for a mesh the sampler cannot use.
 void CheckMesh(const MeshW& mesh) {
-  if (mesh.faces.empty()) throw twin::InputError(kSource, "mesh.faces", "the mesh has no triangles");
+  if (mesh.faces.empty()) throw twinpick::InputError(kSource, "mesh.faces", "the mesh has no triangles");
   const int n = static_cast<int>(mesh.vertices_W.size());
   for (size_t v = 0; v < mesh.vertices_W.size(); ++v) {
     if (!mesh.vertices_W[v].allFinite()) {
-      throw twin::InputError(kSource, "mesh.vertices_W[" + std::to_string(v) + "]", "not finite");
+      throw twinpick::InputError(kSource, "mesh.vertices_W[" + std::to_string(v) + "]", "not finite");
     }
   }
   for (size_t f = 0; f < mesh.faces.size(); ++f) {
     const Eigen::Vector3i& face = mesh.faces[f];
     if (face.minCoeff() < 0 || face.maxCoeff() >= n) {
-      throw twin::InputError(kSource, "mesh.faces[" + std::to_string(f) + "]",
+      throw twinpick::InputError(kSource, "mesh.faces[" + std::to_string(f) + "]",
                              "vertex index outside [0, " + std::to_string(n - 1) + "]");
     }
   }
@@ -68,9 +68,9 @@ std::vector<GraspCandidate> SampleAntipodalGrasps(const MeshW& mesh, const Eigen
                                                   const AntipodalOptions& options) {
   // Inputs.
   std::string why;
-  if (!gripper.IsValid(&why)) throw twin::InputError(kSource, "gripper", why);
-  if (!options.IsValid(&why)) throw twin::InputError(kSource, "options", why);
-  if (!com_W.allFinite()) throw twin::InputError(kSource, "com_W", "not finite");
+  if (!gripper.IsValid(&why)) throw twinpick::InputError(kSource, "gripper", why);
+  if (!options.IsValid(&why)) throw twinpick::InputError(kSource, "options", why);
+  if (!com_W.allFinite()) throw twinpick::InputError(kSource, "com_W", "not finite");
   CheckMesh(mesh);
 
   const TriangleBvh bvh(mesh);

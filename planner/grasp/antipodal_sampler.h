@@ -77,7 +77,7 @@ struct GraspCandidate {
 };
 
 // Candidates sorted by score (best first); empty when none is feasible. Deterministic for a
-// fixed options.seed. Throws twin::InputError for invalid options/geometry or a broken mesh
+// fixed options.seed. Throws twinpick::InputError for invalid options/geometry or a broken mesh
 // (no faces, face index out of range, non-finite vertex) or a non-finite com_W.
 std::vector<GraspCandidate> SampleAntipodalGrasps(const MeshW& mesh, const Eigen::Vector3d& com_W,
                                                   const GripperGeometry& gripper,

@@ -2,14 +2,14 @@
 
 #include <string>
 
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::grasp {
 namespace {
 
 void CheckBody(const mjModel& m, int body) {
   if (body < 0 || body >= m.nbody) {
-    throw twin::InputError("BodyMeshW", "body",
+    throw twinpick::InputError("BodyMeshW", "body",
                            "id " + std::to_string(body) + " outside [0, " +
                                std::to_string(m.nbody - 1) + "]");
   }
@@ -41,7 +41,7 @@ MeshW BodyMeshW(const mjModel& m, const mjData& d, int body) {
   }
   if (mesh.faces.empty()) {
     const char* name = mj_id2name(&m, mjOBJ_BODY, body);
-    throw twin::InputError("BodyMeshW", "body",
+    throw twinpick::InputError("BodyMeshW", "body",
                            std::string("body '") + (name ? name : "?") + "' has no mesh geom");
   }
   return mesh;

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::grasp {
 namespace {
@@ -22,13 +22,13 @@ bool Fail(const std::string& message, std::string* why) {
 
 // Throws unless every volume has side^3 entries (4 per voxel for the quaternions).
 void CheckVolumes(const learning::DetectorVolumes& v) {
-  if (v.side < 1 || v.side > 512) throw twin::InputError(kSource, "volumes.side", std::to_string(v.side) + " outside [1, 512]");
-  if (!(std::isfinite(v.voxel_m) && v.voxel_m > 0.0)) throw twin::InputError(kSource, "volumes.voxel_m", "must be finite and > 0");
-  if (!v.origin_W_m.allFinite()) throw twin::InputError(kSource, "volumes.origin_W_m", "must be finite");
+  if (v.side < 1 || v.side > 512) throw twinpick::InputError(kSource, "volumes.side", std::to_string(v.side) + " outside [1, 512]");
+  if (!(std::isfinite(v.voxel_m) && v.voxel_m > 0.0)) throw twinpick::InputError(kSource, "volumes.voxel_m", "must be finite and > 0");
+  if (!v.origin_W_m.allFinite()) throw twinpick::InputError(kSource, "volumes.origin_W_m", "must be finite");
   const std::size_t n = static_cast<std::size_t>(v.side) * v.side * v.side;
   const auto check = [&](const std::vector<float>& values, std::size_t per_voxel, const char* field) {
     if (values.size() != n * per_voxel) {
-      throw twin::InputError(kSource, std::string("volumes.") + field,
+      throw twinpick::InputError(kSource, std::string("volumes.") + field,
                              std::to_string(values.size()) + " values, expected " + std::to_string(n * per_voxel) +
                                  " (side^3" + (per_voxel > 1 ? " x 4" : "") + ", side = " + std::to_string(v.side) + ")");
     }
@@ -104,7 +104,7 @@ bool FfDetectionOptions::IsValid(std::string* why) const {
 
 std::vector<FfGrasp> DetectFfGrasps(const learning::DetectorVolumes& volumes, const FfDetectionOptions& options) {
   std::string why;
-  if (!options.IsValid(&why)) throw twin::InputError(kSource, "options", why);
+  if (!options.IsValid(&why)) throw twinpick::InputError(kSource, "options", why);
   CheckVolumes(volumes);
   const int side = volumes.side;
 

@@ -31,7 +31,7 @@ struct FfGrasp {
   int i = 0, j = 0, k = 0;               // voxel
 };
 
-// Throws twin::InputError("ff detection options", field, ...) for invalid options or volumes of the wrong size.
+// Throws twinpick::InputError("ff detection options", field, ...) for invalid options or volumes of the wrong size.
 std::vector<FfGrasp> DetectFfGrasps(const learning::DetectorVolumes& volumes, const FfDetectionOptions& options = {});
 
 }  // namespace twinpick::planner::grasp

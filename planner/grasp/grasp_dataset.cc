@@ -9,13 +9,13 @@
 #include <sstream>
 
 #include "twin/atomic_file.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::grasp {
 namespace {
 
 namespace fs = std::filesystem;
-using twin::InputError;
+using twinpick::InputError;
 
 constexpr char kMagic[4] = {'T', 'P', 'G', 'S'};
 // Limits the reader enforces (and the writer checks, so that every written file reads back).

@@ -46,9 +46,9 @@ struct GraspSample {
   std::vector<Eigen::Vector3d> negative_points_W_m; // voxel centres with no valid grasp nearby (validness 0)
 };
 
-// Atomic write (temp file + rename). Throws twin::InputError(path, ...) when it cannot write.
+// Atomic write (temp file + rename). Throws twinpick::InputError(path, ...) when it cannot write.
 void WriteGraspSample(const GraspSample& sample, const std::string& path);
-// Throws twin::InputError(path, field, ...) for a missing file, a wrong magic or version, sizes
+// Throws twinpick::InputError(path, field, ...) for a missing file, a wrong magic or version, sizes
 // out of range, non-finite values or a truncated file.
 GraspSample ReadGraspSample(const std::string& path);
 // The sample files (*.tpgs) of a folder, sorted by name; InputError when the folder is missing.

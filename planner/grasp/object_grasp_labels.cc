@@ -13,7 +13,7 @@
 #include "planner/grasp/gripper_boxes.h"
 #include "planner/grasp/mesh_bvh.h"
 #include "twin/atomic_file.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::grasp {
 namespace {
@@ -76,9 +76,9 @@ ObjectGrasp Label(const Eigen::Isometry3d& X_OH, double width_m, GraspMode mode,
 }
 
 double Number(const json& j, const char* key, const std::string& path, const std::string& field) {
-  if (!j.contains(key) || !j.at(key).is_number()) throw twin::InputError(path, field + key, "missing or not a number");
+  if (!j.contains(key) || !j.at(key).is_number()) throw twinpick::InputError(path, field + key, "missing or not a number");
   const double v = j.at(key).get<double>();
-  if (!std::isfinite(v)) throw twin::InputError(path, field + key, "non-finite");
+  if (!std::isfinite(v)) throw twinpick::InputError(path, field + key, "non-finite");
   return v;
 }
 
@@ -99,7 +99,7 @@ bool ObjectGraspLabelOptions::IsValid(std::string* why) const {
 ObjectGraspLabels ComputeObjectGraspLabels(const twin::ObjectDescriptor& object, const std::string& mjcf_dir,
                                            std::uint64_t seed, const ObjectGraspLabelOptions& options) {
   std::string why;
-  if (!options.IsValid(&why)) throw twin::InputError("object grasp label options", "", why);
+  if (!options.IsValid(&why)) throw twinpick::InputError("object grasp label options", "", why);
   const auto t0 = std::chrono::steady_clock::now();
   const twin::TriangleMesh mesh_O = twin::LoadObjectMesh(object);
   // Upright frame U: the upright axis along z, the resting plane at the lowest vertex.
@@ -171,51 +171,51 @@ void SaveObjectGraspLabels(const ObjectGraspLabels& labels, const std::string& p
 
 ObjectGraspLabels LoadObjectGraspLabels(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw twin::InputError(path, "", "cannot open the object grasp labels");
+  if (!in) throw twinpick::InputError(path, "", "cannot open the object grasp labels");
   json j;
   try {
     in >> j;
   } catch (const json::exception& e) {
-    throw twin::InputError(path, "", std::string("not valid JSON: ") + e.what());
+    throw twinpick::InputError(path, "", std::string("not valid JSON: ") + e.what());
   }
-  if (!j.is_object() || j.value("schema", "") != kSchema) throw twin::InputError(path, "schema", std::string("must be \"") + kSchema + "\"");
+  if (!j.is_object() || j.value("schema", "") != kSchema) throw twinpick::InputError(path, "schema", std::string("must be \"") + kSchema + "\"");
   if (!j.contains("version") || !j["version"].is_number_integer() || j["version"].get<int>() != kVersion)
-    throw twin::InputError(path, "version", "must be 1");
+    throw twinpick::InputError(path, "version", "must be 1");
   ObjectGraspLabels labels;
-  if (!j.contains("object") || !j["object"].is_string()) throw twin::InputError(path, "object", "missing name");
+  if (!j.contains("object") || !j["object"].is_string()) throw twinpick::InputError(path, "object", "missing name");
   labels.object_name = j["object"].get<std::string>();
-  if (!j.contains("seed") || !j["seed"].is_number_unsigned()) throw twin::InputError(path, "seed", "must be an unsigned integer");
+  if (!j.contains("seed") || !j["seed"].is_number_unsigned()) throw twinpick::InputError(path, "seed", "must be an unsigned integer");
   labels.seed = j["seed"].get<std::uint64_t>();
   labels.num_candidates = static_cast<int>(Number(j, "num_candidates", path, ""));
   labels.compute_s = Number(j, "compute_s", path, "");
-  if (!j.contains("grasps") || !j["grasps"].is_array()) throw twin::InputError(path, "grasps", "must be an array");
+  if (!j.contains("grasps") || !j["grasps"].is_array()) throw twinpick::InputError(path, "grasps", "must be an array");
   for (size_t i = 0; i < j["grasps"].size(); ++i) {
     const json& g = j["grasps"][i];
     const std::string field = "grasps[" + std::to_string(i) + "].";
     ObjectGrasp out;
     auto vec = [&](const char* key, size_t n) {
       if (!g.contains(key) || !g[key].is_array() || g[key].size() != n)
-        throw twin::InputError(path, field + key, "must be an array of " + std::to_string(n) + " numbers");
+        throw twinpick::InputError(path, field + key, "must be an array of " + std::to_string(n) + " numbers");
       std::vector<double> v;
       for (const json& x : g[key]) {
-        if (!x.is_number() || !std::isfinite(x.get<double>())) throw twin::InputError(path, field + key, "non-finite");
+        if (!x.is_number() || !std::isfinite(x.get<double>())) throw twinpick::InputError(path, field + key, "non-finite");
         v.push_back(x.get<double>());
       }
       return v;
     };
     const std::vector<double> p = vec("p_OH_m", 3), q = vec("q_OH_wxyz", 4), f = vec("rejection_force_N", 6);
     const Eigen::Quaterniond quat(q[0], q[1], q[2], q[3]);
-    if (std::abs(quat.norm() - 1.0) > 1e-6) throw twin::InputError(path, field + "q_OH_wxyz", "not a unit quaternion");
+    if (std::abs(quat.norm() - 1.0) > 1e-6) throw twinpick::InputError(path, field + "q_OH_wxyz", "not a unit quaternion");
     out.X_OH.linear() = quat.toRotationMatrix();
     out.X_OH.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
     out.width_m = Number(g, "width_m", path, field);
     const std::string mode = g.value("mode", "");
-    if (mode != "power" && mode != "precision") throw twin::InputError(path, field + "mode", "must be precision or power");
+    if (mode != "power" && mode != "precision") throw twinpick::InputError(path, field + "mode", "must be precision or power");
     out.mode = mode == "power" ? GraspMode::kPower : GraspMode::kPrecision;
-    if (!g.contains("held") || !g["held"].is_boolean()) throw twin::InputError(path, field + "held", "must be true or false");
+    if (!g.contains("held") || !g["held"].is_boolean()) throw twinpick::InputError(path, field + "held", "must be true or false");
     out.held = g["held"].get<bool>();
     for (int k = 0; k < twin::kNumDisturbanceDirections; ++k) {
-      if (f[k] < 0.0) throw twin::InputError(path, field + "rejection_force_N", "must be >= 0");
+      if (f[k] < 0.0) throw twinpick::InputError(path, field + "rejection_force_N", "must be >= 0");
       out.rejection_force_N[k] = f[k];
     }
     labels.grasps.push_back(out);

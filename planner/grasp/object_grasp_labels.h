@@ -44,12 +44,12 @@ struct ObjectGraspLabels {
   double compute_s = 0.0;          // wall time of the computation
 };
 
-// Compute the labels (deterministic from seed and the object). Throws twin::InputError for
+// Compute the labels (deterministic from seed and the object). Throws twinpick::InputError for
 // invalid options or an unreadable mesh.
 ObjectGraspLabels ComputeObjectGraspLabels(const twin::ObjectDescriptor& object, const std::string& mjcf_dir,
                                            std::uint64_t seed, const ObjectGraspLabelOptions& options = {});
 
-// JSON round trip (atomic write). Load throws twin::InputError naming the file and field.
+// JSON round trip (atomic write). Load throws twinpick::InputError naming the file and field.
 void SaveObjectGraspLabels(const ObjectGraspLabels& labels, const std::string& path);
 ObjectGraspLabels LoadObjectGraspLabels(const std::string& path);
 

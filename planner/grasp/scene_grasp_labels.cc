@@ -9,7 +9,7 @@
 #include "planner/grasp/gripper_boxes.h"
 #include "planner/grasp/mesh_bvh.h"
 #include "planner/grasp/surface_sampler.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::grasp {
 namespace {
@@ -78,11 +78,11 @@ SceneGraspLabels LabelSceneGrasps(const twin::Scene& scene, const std::vector<tw
                                   int target_index, const ObjectGraspLabels& target_labels,
                                   const perception::TsdfGrid& grid, const SceneGraspLabelOptions& options) {
   std::string why;
-  if (!options.IsValid(&why)) throw twin::InputError("scene grasp label options", "", why);
+  if (!options.IsValid(&why)) throw twinpick::InputError("scene grasp label options", "", why);
   if (meshes_O.size() != scene.objects.size())
-    throw twin::InputError("scene grasp labels", "meshes_O", "one mesh per scene object expected");
+    throw twinpick::InputError("scene grasp labels", "meshes_O", "one mesh per scene object expected");
   if (target_index < 0 || target_index >= static_cast<int>(scene.objects.size()))
-    throw twin::InputError("scene grasp labels", "target_index", "out of range");
+    throw twinpick::InputError("scene grasp labels", "target_index", "out of range");
   // Every object (the target included) and obstacle as a world-frame BVH.
   std::vector<std::unique_ptr<TriangleBvh>> solids;
   for (size_t i = 0; i < scene.objects.size(); ++i) {

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <string>
 
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::kinematics {
 namespace {
@@ -22,7 +22,7 @@ Eigen::Isometry3d BodyInParent(const mjModel& m, int body) {
 int ArmBody(const mjModel& m, int i) {
   const std::string name = "panda_link" + std::to_string(i);
   const int b = mj_name2id(&m, mjOBJ_BODY, name.c_str());
-  if (b < 0) throw twin::InputError("<model>", name, "body missing from the compiled model");
+  if (b < 0) throw twinpick::InputError("<model>", name, "body missing from the compiled model");
   return b;
 }
 
@@ -44,7 +44,7 @@ Eigen::Isometry3d BodyInAncestor(const mjModel& m, int body, int ancestor) {
   int b = body;
   while (b != ancestor) {
     if (b <= 0) {
-      throw twin::InputError("<model>", "body " + std::to_string(body),
+      throw twinpick::InputError("<model>", "body " + std::to_string(body),
                              "body " + std::to_string(ancestor) + " is not its ancestor");
     }
     X = BodyInParent(m, b) * X;
@@ -64,10 +64,10 @@ ArmKinematics::ArmKinematics(const mjModel& m, const twin::CellIndex& idx) {
     const int jnt = idx.arm_joint[i];
     const std::string jname = "panda_joint" + std::to_string(i + 1);
     if (m.body_parentid[body] != parent) {
-      throw twin::InputError("<model>", "panda_link" + std::to_string(i + 1), "is not a child of the previous link");
+      throw twinpick::InputError("<model>", "panda_link" + std::to_string(i + 1), "is not a child of the previous link");
     }
     if (m.jnt_bodyid[jnt] != body || m.jnt_type[jnt] != mjJNT_HINGE || m.body_jntnum[body] != 1) {
-      throw twin::InputError("<model>", jname, "must be the only joint of its link, a hinge");
+      throw twinpick::InputError("<model>", jname, "must be the only joint of its link, a hinge");
     }
     X_PL_[i] = BodyInParent(m, body);
     axis_L_[i] = Eigen::Vector3d(m.jnt_axis[3 * jnt], m.jnt_axis[3 * jnt + 1], m.jnt_axis[3 * jnt + 2]).normalized();
@@ -131,14 +131,14 @@ void ArmKinematics::TcpPoseAndJacobian(const Vector7d& q_rad, Eigen::Isometry3d*
 
 Jacobian3x7 ArmKinematics::PointJacobian(const Frames& frames, int link, const Eigen::Vector3d& p_W) const {
   // Joints 1..link move a point on link `link`; the others (and the fixed base) do not.
-  if (link < 0 || link > 7) throw twin::InputError("PointJacobian", "link", "must be 0..7, got " + std::to_string(link));
+  if (link < 0 || link > 7) throw twinpick::InputError("PointJacobian", "link", "must be 0..7, got " + std::to_string(link));
   Jacobian3x7 J = Jacobian3x7::Zero();
   for (int i = 0; i < link; ++i) J.col(i) = frames.axis_W[i].cross(p_W - frames.origin_W[i]);
   return J;
 }
 
 Jacobian6x7 ArmKinematics::FrameJacobian(const Frames& frames, int link, const Eigen::Vector3d& p_W) const {
-  if (link < 0 || link > 7) throw twin::InputError("FrameJacobian", "link", "must be 0..7, got " + std::to_string(link));
+  if (link < 0 || link > 7) throw twinpick::InputError("FrameJacobian", "link", "must be 0..7, got " + std::to_string(link));
   Jacobian6x7 J = Jacobian6x7::Zero();
   for (int i = 0; i < link; ++i) {
     J.block<3, 1>(0, i) = frames.axis_W[i];

@@ -72,7 +72,7 @@ class ArmKinematics {
 };
 
 // Pose of body `body` in the frame of its ancestor `ancestor`, every joint in between at qpos0
-// (MuJoCo's body_pos/body_quat hold the frames at qpos0). Throws twin::InputError when
+// (MuJoCo's body_pos/body_quat hold the frames at qpos0). Throws twinpick::InputError when
 // `ancestor` is not an ancestor of `body` (or the body itself).
 Eigen::Isometry3d BodyInAncestor(const mjModel& m, int body, int ancestor);
 

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "planner/kinematics/arm_kinematics.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::kinematics {
 namespace {
@@ -54,7 +54,7 @@ std::vector<CapsuleProxy> ReadRobotProxies(const mjModel& m, const twin::CellInd
     const int body = m.geom_bodyid[g];
     if (!idx.IsRobotBody(m, body) || (m.geom_contype[g] | m.geom_conaffinity[g]) == 0) continue;
     const int link = LinkOfBody(m, body);
-    if (link < 0) throw twin::InputError("<model>", "geom " + std::to_string(g), "robot geom outside the panda_link chain");
+    if (link < 0) throw twinpick::InputError("<model>", "geom " + std::to_string(g), "robot geom outside the panda_link chain");
     const std::string link_name = "panda_link" + std::to_string(link);
     const int link_body = mj_name2id(&m, mjOBJ_BODY, link_name.c_str());
     const Eigen::Isometry3d X_LG = BodyInAncestor(m, body, link_body) * GeomInBody(m, g);
@@ -103,7 +103,7 @@ std::vector<CapsuleProxy> ReadRobotProxies(const mjModel& m, const twin::CellInd
         break;
       }
       default:
-        throw twin::InputError("<model>", "geom " + std::to_string(g), "robot geom type has no proxy (plane/hfield)");
+        throw twinpick::InputError("<model>", "geom " + std::to_string(g), "robot geom type has no proxy (plane/hfield)");
     }
     CapsuleProxy p;
     p.link = link;

@@ -8,7 +8,7 @@
 
 #include "planner/kinematics/convex_hull.h"
 #include "twin/gripper_state.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::kinematics {
 namespace {
@@ -386,7 +386,7 @@ int CollisionModel::AddPointCloud(const std::vector<Eigen::Vector3d>& points_W, 
 
 int CollisionModel::AddConvexHull(const std::vector<Eigen::Vector3d>& vertices_W, const std::string& name) {
   for (const Eigen::Vector3d& v : vertices_W) {
-    if (!v.allFinite()) throw twin::InputError(name, "vertices", "must be finite");
+    if (!v.allFinite()) throw twinpick::InputError(name, "vertices", "must be finite");
   }
   return AddFclConvex(vertices_W, HullFaces(vertices_W, name), name);
 }
@@ -410,7 +410,7 @@ int CollisionModel::AddFclConvex(const std::vector<Eigen::Vector3d>& vertices_W,
 
 int CollisionModel::AddCompiledMeshHull(const mjModel& m, const mjData& d, int geom, const std::string& name) {
   if (geom < 0 || geom >= m.ngeom || m.geom_type[geom] != mjGEOM_MESH)
-    throw twin::InputError(name, "geom", "must be a mesh geom of the model, got " + std::to_string(geom));
+    throw twinpick::InputError(name, "geom", "must be a mesh geom of the model, got " + std::to_string(geom));
   // Mesh vertices (MuJoCo's mesh frame = the geom frame) placed in the world.
   const int mesh = m.geom_dataid[geom];
   const Eigen::Vector3d p(d.geom_xpos[3 * geom], d.geom_xpos[3 * geom + 1], d.geom_xpos[3 * geom + 2]);
@@ -425,10 +425,10 @@ int CollisionModel::AddCompiledMeshHull(const mjModel& m, const mjData& d, int g
 
 void CollisionModel::SetIgnored(int shape, const std::vector<int>& links, bool ignored) {
   if (shape < 0 || shape >= num_shapes()) {
-    throw twin::InputError("SetIgnored", "shape", "must be 0.." + std::to_string(num_shapes() - 1) + ", got " + std::to_string(shape));
+    throw twinpick::InputError("SetIgnored", "shape", "must be 0.." + std::to_string(num_shapes() - 1) + ", got " + std::to_string(shape));
   }
   for (int l : links) {
-    if (l < 1 || l > 7) throw twin::InputError("SetIgnored", "links", "must be 1..7, got " + std::to_string(l));
+    if (l < 1 || l > 7) throw twinpick::InputError("SetIgnored", "links", "must be 1..7, got " + std::to_string(l));
   }
   for (int l : links) {
     if (ignored) {
@@ -443,7 +443,7 @@ int CollisionModel::num_shapes() const { return static_cast<int>(impl_->shapes.s
 
 const std::string& CollisionModel::shape_name(int shape) const {
   if (shape < 0 || shape >= num_shapes()) {
-    throw twin::InputError("shape_name", "shape", "must be 0.." + std::to_string(num_shapes() - 1) + ", got " + std::to_string(shape));
+    throw twinpick::InputError("shape_name", "shape", "must be 0.." + std::to_string(num_shapes() - 1) + ", got " + std::to_string(shape));
   }
   return impl_->shapes[shape].name;
 }

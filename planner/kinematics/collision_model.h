@@ -34,7 +34,7 @@ PrimitiveDistance CapsuleBoxDistance(const Eigen::Vector3d& a_W, const Eigen::Ve
 PrimitiveDistance CapsuleHalfspaceDistance(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double r,
                                            const Eigen::Vector3d& p_W, const Eigen::Vector3d& n_W);
 // Voxel-grid downsampling: the centroid of the points in each occupied voxel (edge voxel_m > 0;
-// voxel_m == 0 keeps the points), in a deterministic order. Throws twin::InputError if voxel_m < 0.
+// voxel_m == 0 keeps the points), in a deterministic order. Throws twinpick::InputError if voxel_m < 0.
 std::vector<Eigen::Vector3d> VoxelDownsample(const std::vector<Eigen::Vector3d>& points_W, double voxel_m);
 
 // One close robot-environment pair. normal_W points from the environment to the robot, so

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "twin/cell_model.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::kinematics {
 
@@ -14,7 +14,7 @@ std::vector<int> HullFacesFromMeshGraph(const mjModel& m, int mesh) {
   // mesh_graph: numvert, numface, vert_edgeadr[numvert], vert_globalid[numvert],
   // edge_localid[numvert + 3 numface], face_globalid[3 numface] (ids into the mesh's vertices).
   const int adr = m.mesh_graphadr[mesh];
-  if (adr < 0) throw twin::InputError("<model>", "mesh " + std::to_string(mesh), "has no convex hull graph");
+  if (adr < 0) throw twinpick::InputError("<model>", "mesh " + std::to_string(mesh), "has no convex hull graph");
   const int* graph = m.mesh_graph + adr;
   const int numvert = graph[0], numface = graph[1];
   const int* face_globalid = graph + 2 + 3 * numvert + 3 * numface;
@@ -28,7 +28,7 @@ std::vector<int> HullFacesFromMeshGraph(const mjModel& m, int mesh) {
 }
 
 std::vector<int> HullFaces(const std::vector<Eigen::Vector3d>& vertices, const std::string& name) {
-  if (vertices.size() < 4) throw twin::InputError(name, "vertices", "a convex hull needs at least 4 points");
+  if (vertices.size() < 4) throw twinpick::InputError(name, "vertices", "a convex hull needs at least 4 points");
   // A one-mesh model (vertices only: MuJoCo takes their hull), compiled, its hull graph read.
   std::string xml = "<mujoco><asset><mesh name=\"hull\" vertex=\"";
   char buf[96];
@@ -40,11 +40,11 @@ std::vector<int> HullFaces(const std::vector<Eigen::Vector3d>& vertices, const s
   twin::ModelPtr m;
   try {
     m = twin::LoadMjcfString(xml, name);
-  } catch (const twin::InputError& e) {
-    throw twin::InputError(name, "vertices", std::string("no convex hull (flat or degenerate?): ") + e.what());
+  } catch (const twinpick::InputError& e) {
+    throw twinpick::InputError(name, "vertices", std::string("no convex hull (flat or degenerate?): ") + e.what());
   }
   if (m->nmesh != 1 || m->mesh_vertnum[0] != static_cast<int>(vertices.size())) {
-    throw twin::InputError(name, "vertices", "MuJoCo changed the vertex list; hull ids would not match");
+    throw twinpick::InputError(name, "vertices", "MuJoCo changed the vertex list; hull ids would not match");
   }
   return HullFacesFromMeshGraph(*m, 0);
 }

@@ -7,16 +7,16 @@
 #include <utility>
 
 #include "planner/kinematics/collision_model.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::kinematics {
 
 std::vector<Eigen::Vector3d> VoxelDownsample(const std::vector<Eigen::Vector3d>& points_W, double voxel_m) {
   if (!(voxel_m >= 0.0) || !std::isfinite(voxel_m)) {
-    throw twin::InputError("VoxelDownsample", "voxel_m", "must be a finite value >= 0, got " + std::to_string(voxel_m));
+    throw twinpick::InputError("VoxelDownsample", "voxel_m", "must be a finite value >= 0, got " + std::to_string(voxel_m));
   }
   for (const Eigen::Vector3d& p : points_W) {
-    if (!p.allFinite()) throw twin::InputError("VoxelDownsample", "points_W", "must be finite");
+    if (!p.allFinite()) throw twinpick::InputError("VoxelDownsample", "points_W", "must be finite");
   }
   if (voxel_m == 0.0) return points_W;
   // Sort the points by voxel (x, y, z cell indices), then average each run of one voxel.

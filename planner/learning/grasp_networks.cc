@@ -8,7 +8,7 @@
 #include "planner/learning/grasp_networks_impl.h"
 #include "planner/learning/network_checks.h"
 #include "twin/data_paths.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::learning {
 
@@ -19,11 +19,11 @@ namespace {
 void CheckGrid(const perception::TsdfGrid& grid, const char* field) {
   const int s = perception::kTsdfSide;
   if (grid.side != s || static_cast<int>(grid.values.size()) != s * s * s)
-    throw twin::InputError("Detect", field, "grid must be " + std::to_string(s) + "^3 (side " +
+    throw twinpick::InputError("Detect", field, "grid must be " + std::to_string(s) + "^3 (side " +
                                                 std::to_string(grid.side) + ", " + std::to_string(grid.values.size()) +
                                                 " values)");
   if (std::abs(grid.voxel_m - perception::kTsdfVoxel_m) > 1e-9)
-    throw twin::InputError("Detect", std::string(field) + ".voxel_m", "must be " + std::to_string(perception::kTsdfVoxel_m));
+    throw twinpick::InputError("Detect", std::string(field) + ".voxel_m", "must be " + std::to_string(perception::kTsdfVoxel_m));
 }
 }  // namespace
 
@@ -48,10 +48,10 @@ void HeadFeaturesAt(const DetectorVolumes& volumes, int voxel, float* out7) {
 
 std::vector<float> TorchGraspNetworks::PoseValidness(const DetectorVolumes& volumes,
                                                      const std::vector<Eigen::Isometry3d>& X_WH) const {
-  if (!info_.pose_critic) throw twin::InputError("PoseValidness", "pose_critic", "these weights hold no trained pose critic");
+  if (!info_.pose_critic) throw twinpick::InputError("PoseValidness", "pose_critic", "these weights hold no trained pose critic");
   const size_t n3 = static_cast<size_t>(volumes.side) * volumes.side * volumes.side;
   if (volumes.scene_tsdf.size() != n3 || volumes.target_tsdf.size() != n3)
-    throw twin::InputError("PoseValidness", "volumes.scene_tsdf", "volumes must come from Detect (input grids kept)");
+    throw twinpick::InputError("PoseValidness", "volumes.scene_tsdf", "volumes must come from Detect (input grids kept)");
   const CriticGrids grids{volumes.scene_tsdf.data(), volumes.target_tsdf.data(), volumes.origin_W_m, volumes.voxel_m,
                           volumes.side};
   // Features per pose (one column each), then the Eigen MLP and the sigmoid.
@@ -96,7 +96,7 @@ DetectorVolumes TorchGraspNetworks::Detect(const perception::TsdfGrid& scene, co
   CheckGrid(scene, "scene");
   CheckGrid(target, "target");
   if ((scene.origin_W_m - target.origin_W_m).norm() > 1e-9)
-    throw twin::InputError("Detect", "target.origin_W_m", "must equal the scene grid's origin (same cube)");
+    throw twinpick::InputError("Detect", "target.origin_W_m", "must equal the scene grid's origin (same cube)");
   torch::NoGradGuard no_grad;
   const DetectorOutput raw = model_->detector->forward(VolumesTensor(scene.values, target.values));
   const torch::Tensor logits40 = UpsampleHeads(raw.logits20);
@@ -112,10 +112,10 @@ DetectorVolumes TorchGraspNetworks::Detect(const perception::TsdfGrid& scene, co
 
 Eigen::VectorXf ConditionVector(const DetectorVolumes& volumes, int grs_bin, bool bin_conditioning) {
   if (static_cast<int>(volumes.scene_embedding.size()) != kSceneEmbeddingSize)
-    throw twin::InputError("DenoisingTwists", "volumes.scene_embedding",
+    throw twinpick::InputError("DenoisingTwists", "volumes.scene_embedding",
                            "must hold " + std::to_string(kSceneEmbeddingSize) + " values (from Detect)");
   if (grs_bin < -1 || grs_bin >= kGrsBinInputs)
-    throw twin::InputError("DenoisingTwists", "grs_bin", "must be in [-1, 2], got " + std::to_string(grs_bin));
+    throw twinpick::InputError("DenoisingTwists", "grs_bin", "must be in [-1, 2], got " + std::to_string(grs_bin));
   Eigen::VectorXf c = Eigen::VectorXf::Zero(kGrsBinInputs + kSceneEmbeddingSize);
   if (bin_conditioning && grs_bin >= 0) c[grs_bin] = 1.0f;
   for (int i = 0; i < kSceneEmbeddingSize; ++i) c[kGrsBinInputs + i] = volumes.scene_embedding[i];
@@ -126,7 +126,7 @@ std::vector<Vector6d> TorchGraspNetworks::PredictDisplacements(const DetectorVol
                                                                const std::vector<Eigen::Isometry3d>& X_WH, int k,
                                                                int grs_bin, bool use_torch) const {
   if (k < 1 || k > kDiffusionSteps)
-    throw twin::InputError("DenoisingTwists", "k", "must be in [1, " + std::to_string(kDiffusionSteps) + "], got " +
+    throw twinpick::InputError("DenoisingTwists", "k", "must be in [1, " + std::to_string(kDiffusionSteps) + "], got " +
                                                        std::to_string(k));
   const Eigen::VectorXf condition = ConditionVector(volumes, grs_bin, info_.bin_conditioning);
   const int n = static_cast<int>(X_WH.size());
@@ -170,7 +170,7 @@ class FoldedPoseDenoiser final : public PoseDenoiser {
       : mlp_(mlp, condition), centre_W_(centre_W) {}
   Vector6d Twist(const Eigen::Isometry3d& X_WH, int k, std::mt19937_64* noise) const override {
     if (k < 1 || k > kDiffusionSteps)
-      throw twin::InputError("PoseDenoiser::Twist", "k", "must be in [1, " + std::to_string(kDiffusionSteps) +
+      throw twinpick::InputError("PoseDenoiser::Twist", "k", "must be in [1, " + std::to_string(kDiffusionSteps) +
                                                              "], got " + std::to_string(k));
     float pose[kPoseEncodingSize], out[kDiffusionOutputSize];
     EncodePose(X_WH, centre_W_, pose);

@@ -66,14 +66,14 @@ class PoseDenoiser {
 
 class GraspNetworks {
  public:
-  // Loads a weights file written by `twinpick train`. Throws twin::InputError(path, field, ...) for
+  // Loads a weights file written by `twinpick train`. Throws twinpick::InputError(path, field, ...) for
   // a missing or unreadable file, a wrong format version, or tensors of the wrong shape.
   static std::unique_ptr<GraspNetworks> Load(const std::string& path);
   // Freshly initialised networks (deterministic from seed): for tests and as the start of training.
   static std::unique_ptr<GraspNetworks> CreateUntrained(std::uint64_t seed);
   virtual ~GraspNetworks() = default;
 
-  // Encoder + FF heads + scene embedding. Throws twin::InputError when the grids are not
+  // Encoder + FF heads + scene embedding. Throws twinpick::InputError when the grids are not
   // side^3 on the same cube.
   virtual DetectorVolumes Detect(const perception::TsdfGrid& scene, const perception::TsdfGrid& target) const = 0;
 
@@ -91,7 +91,7 @@ class GraspNetworks {
                                                             std::mt19937_64& rng) const = 0;
 
   // The pose critic's probability that each full hand pose X_WH is a valid grasp (pose_critic.h).
-  // Throws twin::InputError when the weights hold no critic (info().pose_critic false) or the
+  // Throws twinpick::InputError when the weights hold no critic (info().pose_critic false) or the
   // volumes do not come from Detect.
   virtual std::vector<float> PoseValidness(const DetectorVolumes& volumes,
                                            const std::vector<Eigen::Isometry3d>& X_WH) const = 0;

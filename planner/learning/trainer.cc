@@ -19,7 +19,7 @@
 #include "planner/learning/pose_critic.h"
 #include "planner/learning/weights_file.h"
 #include "twin/atomic_file.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::learning {
 
@@ -394,7 +394,7 @@ void SaveCheckpoint(const std::string& path, GraspModel& model, torch::optim::Ad
 
 c10::IValue ReadValue(torch::serialize::InputArchive& a, const std::string& path, const std::string& key) {
   c10::IValue v;
-  if (!a.try_read(key, v)) throw twin::InputError(path, key, "missing in the checkpoint");
+  if (!a.try_read(key, v)) throw twinpick::InputError(path, key, "missing in the checkpoint");
   return v;
 }
 
@@ -403,10 +403,10 @@ Checkpoint LoadCheckpoint(const std::string& path, GraspModel* model, torch::opt
   try {
     archive.load_from(path);
   } catch (const c10::Error&) {
-    throw twin::InputError(path, "", "not a readable training checkpoint");
+    throw twinpick::InputError(path, "", "not a readable training checkpoint");
   }
   if (ReadValue(archive, path, "checkpoint_version").toInt() != kCheckpointVersion)
-    throw twin::InputError(path, "checkpoint_version", "expected " + std::to_string(kCheckpointVersion));
+    throw twinpick::InputError(path, "checkpoint_version", "expected " + std::to_string(kCheckpointVersion));
   Checkpoint c;
   c.epoch = static_cast<int>(ReadValue(archive, path, "epoch").toInt());
   c.batch = static_cast<int>(ReadValue(archive, path, "batch").toInt());
@@ -417,12 +417,12 @@ Checkpoint LoadCheckpoint(const std::string& path, GraspModel* model, torch::opt
   c.history = ParseHistory(ReadValue(archive, path, "history").toStringRef());
   if (model != nullptr) {
     torch::serialize::InputArchive m;
-    if (!archive.try_read("model", m)) throw twin::InputError(path, "model", "missing in the checkpoint");
+    if (!archive.try_read("model", m)) throw twinpick::InputError(path, "model", "missing in the checkpoint");
     (*model)->load(m);
   }
   if (optim != nullptr) {
     torch::serialize::InputArchive o;
-    if (!archive.try_read("optimizer", o)) throw twin::InputError(path, "optimizer", "missing in the checkpoint");
+    if (!archive.try_read("optimizer", o)) throw twinpick::InputError(path, "optimizer", "missing in the checkpoint");
     optim->load(o);
   }
   return c;
@@ -487,7 +487,7 @@ TrainResult TrainImpl(const std::vector<TrainingScene>& scenes, const TrainOptio
   if (resuming) {
     state = LoadCheckpoint(ckpt_path, nullptr, nullptr);
     if (state.joint != opt.joint || state.bin_conditioning != opt.bin_conditioning)
-      throw twin::InputError(ckpt_path, "joint/bin_conditioning",
+      throw twinpick::InputError(ckpt_path, "joint/bin_conditioning",
                              "the checkpoint was trained with other --diffusion-only / --no-bin-conditioning flags");
     state = LoadCheckpoint(ckpt_path, &model, &optim);
     log << "resuming from " << ckpt_path << " at epoch " << state.epoch + 1 << " batch " << state.batch << "\n";
@@ -504,10 +504,10 @@ TrainResult TrainImpl(const std::vector<TrainingScene>& scenes, const TrainOptio
   for (const auto* names : {&state.train_scenes, &state.val_scenes})
     for (const std::string& name : *names) {
       const auto it = by_name.find(name);
-      if (it == by_name.end()) throw twin::InputError(ckpt_path, "train_scenes", "scene '" + name + "' is not in the data");
+      if (it == by_name.end()) throw twinpick::InputError(ckpt_path, "train_scenes", "scene '" + name + "' is not in the data");
       (names == &state.train_scenes ? train : val).push_back(it->second);
     }
-  if (train.empty()) throw twin::InputError("--data", "", "no training scenes");
+  if (train.empty()) throw twinpick::InputError("--data", "", "no training scenes");
   TrainResult result;
   result.train_scenes = state.train_scenes;
   result.val_scenes = state.val_scenes;

@@ -32,7 +32,7 @@ struct TrainOptions {
   std::string checkpoint_path;      // empty: out_path + ".ckpt"
   bool resume = false;
   std::string dataset_id;
-  // Throws twin::InputError("--<flag>", ...) for a value out of range.
+  // Throws twinpick::InputError("--<flag>", ...) for a value out of range.
   void Validate() const;
   std::string CheckpointPath() const { return checkpoint_path.empty() ? out_path + ".ckpt" : checkpoint_path; }
 };

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::learning {
 
@@ -41,10 +41,10 @@ TrainingScene MakeTrainingScene(const grasp::GraspSample& sample, const std::str
   const size_t n = static_cast<size_t>(side) * side * side;
   if (sample.scene.side != side || sample.scene.values.size() != n || sample.target.side != side ||
       sample.target.values.size() != n)
-    throw twin::InputError(name, "scene/target", "volumes must be 40^3");
+    throw twinpick::InputError(name, "scene/target", "volumes must be 40^3");
   if ((sample.scene.origin_W_m - sample.target.origin_W_m).norm() > 1e-9 ||
       std::abs(sample.scene.voxel_m - sample.target.voxel_m) > 1e-12)
-    throw twin::InputError(name, "target.origin_W_m", "the two volumes must share one cube");
+    throw twinpick::InputError(name, "target.origin_W_m", "the two volumes must share one cube");
   TrainingScene out;
   out.name = name;
   out.origin_W_m = sample.scene.origin_W_m;

@@ -43,7 +43,7 @@ struct TrainingScene {
 // not link the planner library).
 int GrsBinOf(double grs_N);
 
-// Throws twin::InputError(name, field, ...) when the grids are not 40^3 on one cube.
+// Throws twinpick::InputError(name, field, ...) when the grids are not 40^3 on one cube.
 TrainingScene MakeTrainingScene(const grasp::GraspSample& sample, const std::string& name);
 
 }  // namespace twinpick::planner::learning

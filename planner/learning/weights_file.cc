@@ -8,7 +8,7 @@
 
 #include "planner/learning/grasp_networks_impl.h"
 #include "twin/atomic_file.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::learning {
 
@@ -60,13 +60,13 @@ void Write(const GraspNetworks& nets, const ModelInfo& info, const std::string& 
     archive.save_to(temp);
   } catch (const c10::Error& e) {
     std::remove(temp.c_str());
-    throw twin::InputError(path, "", std::string("cannot write the weights file: ") + e.what_without_backtrace());
+    throw twinpick::InputError(path, "", std::string("cannot write the weights file: ") + e.what_without_backtrace());
   }
   std::error_code ec;
   std::filesystem::rename(temp, path, ec);
   if (ec) {
     std::remove(temp.c_str());
-    throw twin::InputError(path, "", "cannot rename the weights file into place: " + ec.message());
+    throw twinpick::InputError(path, "", "cannot rename the weights file into place: " + ec.message());
   }
 }
 
@@ -77,20 +77,20 @@ template <>
 std::int64_t ReadScalar<std::int64_t>(torch::serialize::InputArchive& archive, const std::string& path,
                                       const std::string& key) {
   c10::IValue v;
-  if (!archive.try_read(key, v) || !v.isInt()) throw twin::InputError(path, key, "missing or not an integer");
+  if (!archive.try_read(key, v) || !v.isInt()) throw twinpick::InputError(path, key, "missing or not an integer");
   return v.toInt();
 }
 template <>
 bool ReadScalar<bool>(torch::serialize::InputArchive& archive, const std::string& path, const std::string& key) {
   c10::IValue v;
-  if (!archive.try_read(key, v) || !v.isBool()) throw twin::InputError(path, key, "missing or not a boolean");
+  if (!archive.try_read(key, v) || !v.isBool()) throw twinpick::InputError(path, key, "missing or not a boolean");
   return v.toBool();
 }
 template <>
 std::string ReadScalar<std::string>(torch::serialize::InputArchive& archive, const std::string& path,
                                     const std::string& key) {
   c10::IValue v;
-  if (!archive.try_read(key, v) || !v.isString()) throw twin::InputError(path, key, "missing or not a string");
+  if (!archive.try_read(key, v) || !v.isString()) throw twinpick::InputError(path, key, "missing or not a string");
   return v.toStringRef();
 }
 
@@ -112,16 +112,16 @@ namespace internal {
 std::unique_ptr<GraspNetworks> LoadNetworksImpl(const std::string& path) {
   // The file, the archive, the version, the card fields, then every tensor with its shape.
   if (!std::ifstream(path, std::ios::binary).good())
-    throw twin::InputError(path, "", "weights file not found or unreadable (write one with `twinpick train`)");
+    throw twinpick::InputError(path, "", "weights file not found or unreadable (write one with `twinpick train`)");
   torch::serialize::InputArchive archive;
   try {
     archive.load_from(path);
   } catch (const c10::Error& e) {
-    throw twin::InputError(path, "", "not a twinpick weights file (LibTorch archive expected)");
+    throw twinpick::InputError(path, "", "not a twinpick weights file (LibTorch archive expected)");
   }
   const std::int64_t version = ReadScalar<std::int64_t>(archive, path, "format_version");
   if (version != kModelFormatVersion)
-    throw twin::InputError(path, "format_version", "is " + std::to_string(version) + ", this build reads version " +
+    throw twinpick::InputError(path, "format_version", "is " + std::to_string(version) + ", this build reads version " +
                                                        std::to_string(kModelFormatVersion));
   ModelInfo info;
   info.format_version = static_cast<int>(version);
@@ -151,12 +151,12 @@ std::unique_ptr<GraspNetworks> LoadNetworksImpl(const std::string& path) {
       continue;
     }
     if (critic) ++critic_found;
-    if (!found) throw twin::InputError(path, name, "tensor missing");
+    if (!found) throw twinpick::InputError(path, name, "tensor missing");
     if (stored.sizes() != tensor.sizes())
-      throw twin::InputError(path, name, "shape " + ShapeText(stored.sizes()) + ", expected " + ShapeText(tensor.sizes()));
+      throw twinpick::InputError(path, name, "shape " + ShapeText(stored.sizes()) + ", expected " + ShapeText(tensor.sizes()));
     tensor.copy_(stored.to(tensor.dtype()));
   }
-  if (critic_found > 0 && critic_missing > 0) throw twin::InputError(path, first_missing_critic, "tensor missing");
+  if (critic_found > 0 && critic_missing > 0) throw twinpick::InputError(path, first_missing_critic, "tensor missing");
   info.pose_critic = critic_found > 0;
   if (info.pose_critic) {
     c10::IValue trained;

@@ -9,7 +9,7 @@
 namespace twinpick::planner::learning {
 
 // Writes nets (created by this library) with info atomically (temp + rename). Throws
-// twin::InputError(path, ...) when it cannot write.
+// twinpick::InputError(path, ...) when it cannot write.
 void SaveGraspNetworks(const GraspNetworks& nets, const ModelInfo& info, const std::string& path);
 
 // For the Load tests: a file with a different format version, a tensor of the wrong shape or a

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "planner/motion/pick_place_motion.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::motion {
 namespace {
@@ -18,7 +18,7 @@ double RotationAngle(const Eigen::Matrix3d& R_a, const Eigen::Matrix3d& R_b) {
 
 void CheckOptions(const CartesianOptions& o) {
   const auto check = [](bool ok, const char* field, const char* range) {
-    if (!ok) throw twin::InputError("cartesian options", field, range);
+    if (!ok) throw twinpick::InputError("cartesian options", field, range);
   };
   check(o.max_spacing_m > 1e-4 && o.max_spacing_m <= 0.1, "max_spacing_m", "must be in (0.0001, 0.1] m");
   check(o.position_tol_m > 0.0 && o.position_tol_m <= 0.05, "position_tol_m", "must be in (0, 0.05] m");
@@ -27,7 +27,7 @@ void CheckOptions(const CartesianOptions& o) {
         "must be in (0.0001, 0.5] rad");
   check(o.max_joint_jump_rad > 0.0 && o.max_joint_jump_rad <= 3.0, "max_joint_jump_rad", "must be in (0, 3] rad");
   std::string why;
-  if (!o.diffik.IsValid(&why)) throw twin::InputError("cartesian options", "diffik", why);
+  if (!o.diffik.IsValid(&why)) throw twinpick::InputError("cartesian options", "diffik", why);
 }
 
 std::string Fixed(double v, int digits) {
@@ -44,7 +44,7 @@ CartesianResult TrackStraightSegment(const kinematics::ArmKinematics& kin, const
                                      const CartesianOptions& options) {
   CheckOptions(options);
   if (!q_start.allFinite() || !X_W_end.matrix().allFinite())
-    throw twin::InputError("cartesian segment", "q_start/X_W_end", "must be finite");
+    throw twinpick::InputError("cartesian segment", "q_start/X_W_end", "must be finite");
   CartesianResult result;
   result.q_path.push_back(q_start);
 

@@ -21,7 +21,7 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include "planner/motion/pick_place_motion.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::motion {
 namespace {
@@ -188,7 +188,7 @@ class RoadmapLazyPrm : public og::LazyPRM {
 
 void CheckOptions(const PrmOptions& o) {
   const auto check = [](bool ok, const char* field, const char* range) {
-    if (!ok) throw twin::InputError("prm options", field, range);
+    if (!ok) throw twinpick::InputError("prm options", field, range);
   };
   check(o.roadmap_time_s >= 0.0 && o.roadmap_time_s <= 600.0, "roadmap_time_s", "must be in [0, 600] s");
   check(o.solve_time_s > 0.0 && o.solve_time_s <= 600.0, "solve_time_s", "must be in (0, 600] s");
@@ -333,7 +333,7 @@ PrmResult JointPathPlanner::Plan(const Vector7d& q_from, const Vector7d& q_to) {
     result.roadmap_vertices = roadmap_vertices();
     return result;
   };
-  if (!q_from.allFinite() || !q_to.allFinite()) throw twin::InputError("prm query", "q_from/q_to", "must be finite");
+  if (!q_from.allFinite() || !q_to.allFinite()) throw twinpick::InputError("prm query", "q_from/q_to", "must be finite");
 
   // Start and goal must be valid themselves; say which pair is the problem.
   if (!im.checker->Valid(q_from))

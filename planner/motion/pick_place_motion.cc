@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::motion {
 namespace {
@@ -64,16 +64,16 @@ PickPlaceMotion BuildPickPlaceMotion(const kinematics::ArmKinematics& kin, kinem
                                      const diffik::PickPlaceConfigurations& configs,
                                      const Vector7d& q_start, const Vector7d& q_end,
                                      const PickPlaceMotionOptions& options) {
-  if (!configs.ok) throw twin::InputError("pick-place motion", "configs", "must be a solved set (ok = true)");
+  if (!configs.ok) throw twinpick::InputError("pick-place motion", "configs", "must be a solved set (ok = true)");
   if (options.target_shape < -1 || options.target_shape >= collision.num_shapes())
-    throw twin::InputError("pick-place motion", "target_shape", "must be -1 or a shape id of the collision model");
+    throw twinpick::InputError("pick-place motion", "target_shape", "must be -1 or a shape id of the collision model");
   if (!(options.close_dwell_s > 0.0) || !(options.open_dwell_s > 0.0))
-    throw twin::InputError("pick-place motion", "close_dwell_s/open_dwell_s", "must be > 0 s");
-  if (!(options.transfer_tcp_drop_m >= 0.0)) throw twin::InputError("pick-place motion", "transfer_tcp_drop_m", "must be >= 0 m");
+    throw twinpick::InputError("pick-place motion", "close_dwell_s/open_dwell_s", "must be > 0 s");
+  if (!(options.transfer_tcp_drop_m >= 0.0)) throw twinpick::InputError("pick-place motion", "transfer_tcp_drop_m", "must be >= 0 m");
 
   const auto t_total = Clock::now();
   PickPlaceMotion motion;
-  twin::JointTrajectory& traj = motion.trajectory;
+  twinpick::JointTrajectory& traj = motion.trajectory;
   const auto& q = configs.q_rad;  // 0 pick, 1 pick approach, 2 pick entry, 3 place, 4 place approach, 5 place entry
   TargetIgnore ignore(collision, options.target_shape);
   const auto fail = [&](const std::string& stage, const std::string& message) {

@@ -16,7 +16,7 @@
 #include "planner/diffik/diffik.h"
 #include "planner/kinematics/arm_kinematics.h"
 #include "planner/kinematics/collision_model.h"
-#include "twin/trajectory.h"
+#include "common/trajectory.h"
 
 namespace twinpick::planner::motion {
 
@@ -158,10 +158,10 @@ struct TimingOptions {
 // knot_period_s (the duration is stretched to a whole number of periods). When out is not
 // empty, q_path.front() must equal out's last knot (InputError otherwise).
 void AppendTimedPath(const std::vector<Vector7d>& q_path, double gripper, const TimingOptions& timing,
-                     twin::JointTrajectory* out);
+                     twinpick::JointTrajectory* out);
 // Hold the last configuration for duration_s with a new gripper command (knots every 20 ms,
 // the command applies from the first of them). out must not be empty (InputError).
-void AppendDwell(double duration_s, double gripper, twin::JointTrajectory* out);
+void AppendDwell(double duration_s, double gripper, twinpick::JointTrajectory* out);
 
 // The whole pick-and-place from the six configurations of diffik::SolvePickPlace: start ->
 // PRM -> pick entry -> approach -> grasp (straight), close + dwell, lift straight up to the
@@ -186,7 +186,7 @@ struct PickPlaceMotion {
   // "" or "from_start", "pick_approach", "lift", "transfer", "place_approach", "retreat", "to_end"
   std::string failed_stage;
   std::string message;
-  twin::JointTrajectory trajectory;
+  twinpick::JointTrajectory trajectory;
   std::map<std::string, double> timings_s;  // per stage planning time
 };
 

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "planner/motion/pick_place_motion.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::motion {
 namespace {
@@ -41,16 +41,16 @@ struct Piece {
 void CheckLimits(const TimingOptions& timing) {
   for (int j = 0; j < 7; ++j) {
     if (!(timing.v_max_rad_s[j] > 0.0) || !std::isfinite(timing.v_max_rad_s[j]))
-      throw twin::InputError("timing options", "v_max_rad_s[" + std::to_string(j) + "]", "must be finite and > 0");
+      throw twinpick::InputError("timing options", "v_max_rad_s[" + std::to_string(j) + "]", "must be finite and > 0");
     if (!(timing.a_max_rad_s2[j] > 0.0) || !std::isfinite(timing.a_max_rad_s2[j]))
-      throw twin::InputError("timing options", "a_max_rad_s2[" + std::to_string(j) + "]", "must be finite and > 0");
+      throw twinpick::InputError("timing options", "a_max_rad_s2[" + std::to_string(j) + "]", "must be finite and > 0");
   }
   if (!(timing.knot_period_s > 1e-4 && timing.knot_period_s <= 1.0))
-    throw twin::InputError("timing options", "knot_period_s", "must be in (0.0001, 1] s");
+    throw twinpick::InputError("timing options", "knot_period_s", "must be in (0.0001, 1] s");
 }
 
-twin::TrajectoryPoint Knot(double t_s, const Vector7d& q, double gripper) {
-  twin::TrajectoryPoint p;
+twinpick::TrajectoryPoint Knot(double t_s, const Vector7d& q, double gripper) {
+  twinpick::TrajectoryPoint p;
   p.t_s = t_s;
   for (int j = 0; j < 7; ++j) p.q_rad[j] = q[j];
   p.gripper = gripper;
@@ -66,13 +66,13 @@ TimingOptions::TimingOptions() {
 }
 
 void AppendTimedPath(const std::vector<Vector7d>& q_path, double gripper, const TimingOptions& timing,
-                     twin::JointTrajectory* out) {
+                     twinpick::JointTrajectory* out) {
   CheckLimits(timing);
-  if (out == nullptr) throw twin::InputError("timed path", "out", "must not be null");
-  if (q_path.empty()) throw twin::InputError("timed path", "q_path", "must hold at least one configuration");
-  if (!(gripper >= 0.0 && gripper <= 1.0)) throw twin::InputError("timed path", "gripper", "must be in [0, 1]");
+  if (out == nullptr) throw twinpick::InputError("timed path", "out", "must not be null");
+  if (q_path.empty()) throw twinpick::InputError("timed path", "q_path", "must hold at least one configuration");
+  if (!(gripper >= 0.0 && gripper <= 1.0)) throw twinpick::InputError("timed path", "gripper", "must be in [0, 1]");
   for (const auto& q : q_path)
-    if (!q.allFinite()) throw twin::InputError("timed path", "q_path", "holds a non-finite value");
+    if (!q.allFinite()) throw twinpick::InputError("timed path", "q_path", "holds a non-finite value");
 
   // Continuity with what is already in out; the first knot when out is empty.
   double t0 = 0.0;
@@ -81,7 +81,7 @@ void AppendTimedPath(const std::vector<Vector7d>& q_path, double gripper, const 
     double gap = 0.0;
     for (int j = 0; j < 7; ++j) gap = std::max(gap, std::abs(last.q_rad[j] - q_path.front()[j]));
     if (gap > 1e-6)
-      throw twin::InputError("timed path", "q_path[0]", "must equal the trajectory's last knot (off by " +
+      throw twinpick::InputError("timed path", "q_path[0]", "must equal the trajectory's last knot (off by " +
                                                             std::to_string(gap) + " rad)");
     t0 = last.t_s;
   } else {
@@ -171,15 +171,15 @@ void AppendTimedPath(const std::vector<Vector7d>& q_path, double gripper, const 
   }
 }
 
-void AppendDwell(double duration_s, double gripper, twin::JointTrajectory* out) {
-  if (out == nullptr || out->empty()) throw twin::InputError("dwell", "out", "must hold at least one knot");
-  if (!(duration_s > 0.0 && duration_s < 3600.0)) throw twin::InputError("dwell", "duration_s", "must be in (0, 3600) s");
-  if (!(gripper >= 0.0 && gripper <= 1.0)) throw twin::InputError("dwell", "gripper", "must be in [0, 1]");
+void AppendDwell(double duration_s, double gripper, twinpick::JointTrajectory* out) {
+  if (out == nullptr || out->empty()) throw twinpick::InputError("dwell", "out", "must hold at least one knot");
+  if (!(duration_s > 0.0 && duration_s < 3600.0)) throw twinpick::InputError("dwell", "duration_s", "must be in (0, 3600) s");
+  if (!(gripper >= 0.0 && gripper <= 1.0)) throw twinpick::InputError("dwell", "gripper", "must be in [0, 1]");
   // Knots every 20 ms holding the last configuration; the new command applies from the first.
-  const twin::TrajectoryPoint last = out->back();
+  const twinpick::TrajectoryPoint last = out->back();
   const int n = std::max(1, static_cast<int>(std::ceil(duration_s / kDwellKnotPeriodS - 1e-9)));
   for (int k = 1; k <= n; ++k) {
-    twin::TrajectoryPoint p = last;
+    twinpick::TrajectoryPoint p = last;
     p.t_s = last.t_s + duration_s * k / n;
     p.gripper = gripper;
     out->push_back(p);

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::perception {
 namespace {
@@ -80,8 +80,8 @@ DepthWorld BuildDepthWorld(const std::vector<DepthImage>& frames, std::uint16_t 
                            const DepthWorldOptions& options,
                            const std::function<bool(const Eigen::Vector3d&, const Eigen::Vector3d&)>& ignore_W) {
   std::string why;
-  if (!options.IsValid(&why)) throw twin::InputError("depth world options", "options", why);
-  if (frames.empty()) throw twin::InputError("depth image", "frames", "at least one depth frame is needed");
+  if (!options.IsValid(&why)) throw twinpick::InputError("depth world options", "options", why);
+  if (frames.empty()) throw twinpick::InputError("depth image", "frames", "at least one depth frame is needed");
   // The label grid over the region (the table's voxel layer starts at table_z).
   LabelGrid grid;
   grid.voxel = options.voxel_m;
@@ -90,7 +90,7 @@ DepthWorld BuildDepthWorld(const std::vector<DepthImage>& frames, std::uint16_t 
   // x, y on the world's voxel lattice, so the collision model's voxelisation keeps every centre.
   for (int a = 0; a < 2; ++a) grid.lo[a] = std::floor(grid.lo[a] / grid.voxel + 1e-9) * grid.voxel;
   const Eigen::Vector3d extent = options.region_max_W_m - grid.lo;
-  if (!(extent.z() > 0.0)) throw twin::InputError("depth world options", "region_max_W_m", "must lie above the table");
+  if (!(extent.z() > 0.0)) throw twinpick::InputError("depth world options", "region_max_W_m", "must lie above the table");
   for (int a = 0; a < 3; ++a) grid.n[a] = std::max(1, static_cast<int>(std::ceil(extent[a] / grid.voxel)));
   grid.label.assign(static_cast<std::size_t>(grid.n.x()) * grid.n.y() * grid.n.z(), kFree);
 
@@ -100,9 +100,9 @@ DepthWorld BuildDepthWorld(const std::vector<DepthImage>& frames, std::uint16_t 
   const double z_floor = table_z_m + options.table_margin_m;
   for (size_t f = 0; f < frames.size(); ++f) {
     const DepthImage& image = frames[f];
-    if (!image.IsValid(&why)) throw twin::InputError("depth image", "frames[" + std::to_string(f) + "]", why);
+    if (!image.IsValid(&why)) throw twinpick::InputError("depth image", "frames[" + std::to_string(f) + "]", why);
     if (image.mask.empty())
-      throw twin::InputError("depth image", "frames[" + std::to_string(f) + "].mask", "every frame needs the target's mask");
+      throw twinpick::InputError("depth image", "frames[" + std::to_string(f) + "].mask", "every frame needs the target's mask");
     const std::vector<std::uint8_t> grown = GrownTargetMask(image, target_label, options.mask_grow_px);
     const Eigen::Vector3d o_W = image.X_WC.translation();
     const int s = options.pixel_stride;

@@ -64,7 +64,7 @@ Eigen::Vector3d CubeOriginForTarget(const Eigen::Vector3d& p_target_W_m, double 
 // Integrate one depth image into a fresh grid at origin_W_m (projective TSDF, one view).
 // label == 0: every pixel with depth > 0 is a surface. label > 0: only pixels whose mask equals
 // label are surfaces; every other pixel is treated as free space all the way through the cube.
-// Throws twin::InputError("depth image", field, ...) for an invalid image or options, or a
+// Throws twinpick::InputError("depth image", field, ...) for an invalid image or options, or a
 // label > 0 with an empty mask.
 TsdfGrid IntegrateDepth(const DepthImage& image, const Eigen::Vector3d& origin_W_m,
                         const TsdfOptions& options = {}, std::uint16_t label = 0);
@@ -79,7 +79,7 @@ struct PerceptionInput {
 };
 
 // Builds the input for object target_index (mask label target_index + 1) whose pose position is
-// p_target_W_m. Throws twin::InputError when the image is invalid or has no mask.
+// p_target_W_m. Throws twinpick::InputError when the image is invalid or has no mask.
 PerceptionInput BuildPerceptionInput(const DepthImage& image, int target_index,
                                      const Eigen::Vector3d& p_target_W_m, double table_z_m = 0.0,
                                      const TsdfOptions& options = {});

@@ -6,17 +6,17 @@
 #include <vector>
 
 #include "planner/perception/tsdf.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::perception {
 namespace {
 
-// Throws twin::InputError("depth image", ...) unless image and options are valid.
+// Throws twinpick::InputError("depth image", ...) unless image and options are valid.
 void CheckInputs(const DepthImage& image, const Eigen::Vector3d& origin_W_m, const TsdfOptions& options) {
   std::string why;
-  if (!image.IsValid(&why)) throw twin::InputError("depth image", "image", why);
-  if (!options.IsValid(&why)) throw twin::InputError("depth image", "tsdf options", why);
-  if (!origin_W_m.allFinite()) throw twin::InputError("depth image", "origin_W_m", "must be finite");
+  if (!image.IsValid(&why)) throw twinpick::InputError("depth image", "image", why);
+  if (!options.IsValid(&why)) throw twinpick::InputError("depth image", "tsdf options", why);
+  if (!origin_W_m.allFinite()) throw twinpick::InputError("depth image", "origin_W_m", "must be finite");
 }
 
 // The integration proper, inputs already checked. label 0: full scene; label > 0: masked.
@@ -80,7 +80,7 @@ TsdfGrid IntegrateDepth(const DepthImage& image, const Eigen::Vector3d& origin_W
                         std::uint16_t label) {
   CheckInputs(image, origin_W_m, options);
   if (label != 0 && image.mask.empty()) {
-    throw twin::InputError("depth image", "mask", "label " + std::to_string(label) + " asked for but the mask is empty");
+    throw twinpick::InputError("depth image", "mask", "label " + std::to_string(label) + " asked for but the mask is empty");
   }
   return IntegrateChecked(image, origin_W_m, options, label);
 }
@@ -88,13 +88,13 @@ TsdfGrid IntegrateDepth(const DepthImage& image, const Eigen::Vector3d& origin_W
 PerceptionInput BuildPerceptionInput(const DepthImage& image, int target_index, const Eigen::Vector3d& p_target_W_m,
                                      double table_z_m, const TsdfOptions& options) {
   if (!p_target_W_m.allFinite() || !std::isfinite(table_z_m)) {
-    throw twin::InputError("depth image", "p_target_W_m / table_z_m", "must be finite");
+    throw twinpick::InputError("depth image", "p_target_W_m / table_z_m", "must be finite");
   }
   const Eigen::Vector3d origin_W_m = CubeOriginForTarget(p_target_W_m, table_z_m, options);
   CheckInputs(image, origin_W_m, options);
-  if (image.mask.empty()) throw twin::InputError("depth image", "mask", "the perception input needs a mask");
+  if (image.mask.empty()) throw twinpick::InputError("depth image", "mask", "the perception input needs a mask");
   if (target_index < 0 || target_index >= 65535) {
-    throw twin::InputError("depth image", "target_index", std::to_string(target_index) + " outside [0, 65534]");
+    throw twinpick::InputError("depth image", "target_index", std::to_string(target_index) + " outside [0, 65534]");
   }
   const auto label = static_cast<std::uint16_t>(target_index + 1);
 

@@ -8,7 +8,7 @@
 #include "planner/diffik/limits.h"
 #include "planner/diffik/pick_place_terms.h"
 #include "planner/diffik/tasks.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::pickplace {
 namespace {
@@ -23,7 +23,7 @@ DenoisingProblem::DenoisingProblem(const kinematics::ArmKinematics& kin, const k
     : kin_(kin), collision_(collision), spec_(spec), options_(options), offsets_(spec) {
   diffik::ValidatePickPlaceInputs(options, spec, false);
   if (!q_pick_rad.allFinite() || !q_place_rad.allFinite())
-    throw twin::InputError("DenoisingProblem", "q_pick_rad/q_place_rad", "must be finite");
+    throw twinpick::InputError("DenoisingProblem", "q_pick_rad/q_place_rad", "must be finite");
   for (int k = 0; k < 6; ++k) q_rad_[k] = k < 3 ? q_pick_rad : q_place_rad;
   q_posture_rad_ = q_rad_;
   const Eigen::Isometry3d X_OH = spec.X_WO_pick.inverse() * kin.TcpPose(q_pick_rad);

@@ -31,7 +31,7 @@ class DenoisingProblem {
   // object's place pose starts where the place hand would carry it with the current grasp:
   // X_WO_beta = X_WH(q_place) X_OH_pick^-1, X_OH_pick = X_WO_pick^-1 X_WH(q_pick) (so the
   // hand-object coupling holds at the start). spec.X_WH_pick is not used. Posture targets: the
-  // start configurations. Throws twin::InputError on invalid options or spec.
+  // start configurations. Throws twinpick::InputError on invalid options or spec.
   DenoisingProblem(const kinematics::ArmKinematics& kin, const kinematics::CollisionModel* collision,
                    const diffik::PickPlaceSpec& spec, const Vector7d& q_pick_rad, const Vector7d& q_place_rad,
                    const diffik::DiffIkOptions& options);

@@ -9,7 +9,7 @@
 #include "planner/kinematics/arm_kinematics.h"
 #include "planner/kinematics/collision_model.h"
 #include "twin/gripper_state.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::pickplace {
 namespace {
@@ -107,18 +107,18 @@ const char* ToString(PlanFailure failure) {
 
 void OracleOptions::Validate() const {
   if (max_grasps_tried < 1 || max_grasps_tried > 1000)
-    throw twin::InputError("oracle options", "max_grasps_tried", "must be in [1, 1000]");
+    throw twinpick::InputError("oracle options", "max_grasps_tried", "must be in [1, 1000]");
   if (max_grasps_checked < max_grasps_tried || max_grasps_checked > 10000)
-    throw twin::InputError("oracle options", "max_grasps_checked", "must be in [max_grasps_tried, 10000]");
+    throw twinpick::InputError("oracle options", "max_grasps_checked", "must be in [max_grasps_tried, 10000]");
   if (escape_place_yaws < 1 || escape_place_yaws > 72)
-    throw twin::InputError("oracle options", "escape_place_yaws", "must be in [1, 72]");
+    throw twinpick::InputError("oracle options", "escape_place_yaws", "must be in [1, 72]");
   if (!(min_approach_down >= -1.0 && min_approach_down <= 1.0))
-    throw twin::InputError("oracle options", "min_approach_down", "must be in [-1, 1]");
+    throw twinpick::InputError("oracle options", "min_approach_down", "must be in [-1, 1]");
   if (!(place_clearance_m >= 0.0 && place_clearance_m <= 0.05))
-    throw twin::InputError("oracle options", "place_clearance_m", "must be in [0, 0.05] m");
+    throw twinpick::InputError("oracle options", "place_clearance_m", "must be in [0, 0.05] m");
   std::string why;
-  if (!grasps.IsValid(&why)) throw twin::InputError("oracle options", "grasps", why);
-  if (!diffik.IsValid(&why)) throw twin::InputError("oracle options", "diffik", why);
+  if (!grasps.IsValid(&why)) throw twinpick::InputError("oracle options", "grasps", why);
+  if (!diffik.IsValid(&why)) throw twinpick::InputError("oracle options", "diffik", why);
 }
 
 OracleResult PlanOracle(const mjModel& m, const mjData& d, const twin::CellIndex& idx, const twin::Scene& scene,
@@ -128,7 +128,7 @@ OracleResult PlanOracle(const mjModel& m, const mjData& d, const twin::CellIndex
   OracleResult result;
   const int target = scene.target_object;
   if (target < 0 || target >= static_cast<int>(idx.object_bodies.size()))
-    throw twin::InputError("scene", "target_object", "must index one of the scene's objects");
+    throw twinpick::InputError("scene", "target_object", "must index one of the scene's objects");
 
   // The planner's world: kinematics, static environment, every object as its convex hull.
   const kinematics::ArmKinematics kin(m, idx);

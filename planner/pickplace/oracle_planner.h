@@ -13,7 +13,7 @@
 #include "planner/motion/pick_place_motion.h"
 #include "twin/cell_model.h"
 #include "twin/scene.h"
-#include "twin/trajectory.h"
+#include "common/trajectory.h"
 
 namespace twinpick::planner::pickplace {
 
@@ -30,7 +30,7 @@ struct OracleOptions {
   diffik::DiffIkOptions diffik;
   int pick_place_iterations = 300;
   motion::PickPlaceMotionOptions motion;
-  void Validate() const;             // throws twin::InputError("oracle options", field, ...)
+  void Validate() const;             // throws twinpick::InputError("oracle options", field, ...)
 };
 
 // Why a plan failed, for the evaluation's failure classes.
@@ -41,7 +41,7 @@ struct OracleResult {
   bool ok = false;
   PlanFailure failure = PlanFailure::kNone;
   std::string message;
-  twin::JointTrajectory plan;
+  twinpick::JointTrajectory plan;
   int grasp_candidates = 0;
   int grasps_tried = 0;        // candidates given the coupled QP
   int grasps_unreachable = 0;  // candidates the collision-aware pre-check refused

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "planner/perception/depth_holes.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::pickplace {
 namespace {
@@ -27,75 +27,75 @@ const char* ToString(FailureClass failure) {
 
 void PlannerOptions::Validate() const {
   std::string why;
-  if (!gripper.IsValid(&why)) throw twin::InputError(kOptions, "gripper", why);
-  if (!diffik.IsValid(&why)) throw twin::InputError(kOptions, "diffik", why);
-  if (batch < 1 || batch > 256) throw twin::InputError(kOptions, "batch", "must be in [1, 256]");
+  if (!gripper.IsValid(&why)) throw twinpick::InputError(kOptions, "gripper", why);
+  if (!diffik.IsValid(&why)) throw twinpick::InputError(kOptions, "diffik", why);
+  if (batch < 1 || batch > 256) throw twinpick::InputError(kOptions, "batch", "must be in [1, 256]");
   if (denoising_steps < 1 || denoising_steps > learning::kDiffusionSteps)
-    throw twin::InputError(kOptions, "denoising_steps", "must be in [1, " + std::to_string(learning::kDiffusionSteps) + "]");
+    throw twinpick::InputError(kOptions, "denoising_steps", "must be in [1, " + std::to_string(learning::kDiffusionSteps) + "]");
   if (polish_iterations < 0 || polish_iterations > 1000)
-    throw twin::InputError(kOptions, "polish_iterations", "must be in [0, 1000]");
+    throw twinpick::InputError(kOptions, "polish_iterations", "must be in [0, 1000]");
   if (!(validness_threshold >= 0.0 && validness_threshold <= 1.0))
-    throw twin::InputError(kOptions, "validness_threshold", "must be in [0, 1]");
+    throw twinpick::InputError(kOptions, "validness_threshold", "must be in [0, 1]");
   if (!(critic_threshold >= 0.0 && critic_threshold <= 1.0))
-    throw twin::InputError(kOptions, "critic_threshold", "must be in [0, 1]");
-  if (threads < 0 || threads > 64) throw twin::InputError(kOptions, "threads", "must be in [0, 64] (0 = all cores)");
+    throw twinpick::InputError(kOptions, "critic_threshold", "must be in [0, 1]");
+  if (threads < 0 || threads > 64) throw twinpick::InputError(kOptions, "threads", "must be in [0, 64] (0 = all cores)");
   if (max_motion_attempts < 1 || max_motion_attempts > 256)
-    throw twin::InputError(kOptions, "max_motion_attempts", "must be in [1, 256]");
+    throw twinpick::InputError(kOptions, "max_motion_attempts", "must be in [1, 256]");
   if (!(ff_quality_threshold >= 0.0 && ff_quality_threshold <= 1.0))
-    throw twin::InputError(kOptions, "ff_quality_threshold", "must be in [0, 1]");
+    throw twinpick::InputError(kOptions, "ff_quality_threshold", "must be in [0, 1]");
   if (baseline_max_grasps < 1 || baseline_max_grasps > 1000)
-    throw twin::InputError(kOptions, "baseline_max_grasps", "must be in [1, 1000]");
-  if (hand_region_min_points < 0) throw twin::InputError(kOptions, "hand_region_min_points", "must be >= 0");
-  if (place_yaws < 1 || place_yaws > 360) throw twin::InputError(kOptions, "place_yaws", "must be in [1, 360]");
-  if (!depth_world.IsValid(&why)) throw twin::InputError(kOptions, "depth_world", why);
+    throw twinpick::InputError(kOptions, "baseline_max_grasps", "must be in [1, 1000]");
+  if (hand_region_min_points < 0) throw twinpick::InputError(kOptions, "hand_region_min_points", "must be >= 0");
+  if (place_yaws < 1 || place_yaws > 360) throw twinpick::InputError(kOptions, "place_yaws", "must be in [1, 360]");
+  if (!depth_world.IsValid(&why)) throw twinpick::InputError(kOptions, "depth_world", why);
   if (!(pick_region_margin_m >= 0.0 && pick_region_margin_m <= 0.3))
-    throw twin::InputError(kOptions, "pick_region_margin_m", "must be in [0, 0.3] m");
+    throw twinpick::InputError(kOptions, "pick_region_margin_m", "must be in [0, 0.3] m");
   if (fill_depth_holes_px < 0 || fill_depth_holes_px > 10)
-    throw twin::InputError(kOptions, "fill_depth_holes_px", "must be in [0, 10] px");
+    throw twinpick::InputError(kOptions, "fill_depth_holes_px", "must be in [0, 10] px");
   if (!(robot_filter_margin_m >= 0.0 && robot_filter_margin_m <= 0.1))
-    throw twin::InputError(kOptions, "robot_filter_margin_m", "must be in [0, 0.1] m");
+    throw twinpick::InputError(kOptions, "robot_filter_margin_m", "must be in [0, 0.1] m");
   if (!(carried_margin_m >= 0.0 && carried_margin_m <= 0.05))
-    throw twin::InputError(kOptions, "carried_margin_m", "must be in [0, 0.05] m");
+    throw twinpick::InputError(kOptions, "carried_margin_m", "must be in [0, 0.05] m");
 }
 
 void ValidateRequest(const PickPlaceRequest& r, bool needs_networks) {
   const char* kRequest = "pick-place request";
-  if (!r.cell || !r.cell->model || !r.cell->data) throw twin::InputError(kRequest, "cell", "must be set (the static cell)");
+  if (!r.cell || !r.cell->model || !r.cell->data) throw twinpick::InputError(kRequest, "cell", "must be set (the static cell)");
   if (needs_networks && !r.networks && !(r.volumes && r.twist_field))
-    throw twin::InputError(kRequest, "networks", "must be set (or both volumes and twist_field)");
+    throw twinpick::InputError(kRequest, "networks", "must be set (or both volumes and twist_field)");
   if (!needs_networks && !r.networks && !r.volumes)
-    throw twin::InputError(kRequest, "networks", "must be set (or volumes)");
+    throw twinpick::InputError(kRequest, "networks", "must be set (or volumes)");
   // Frames: valid images, each with a mask; the target seen in frames[0].
-  if (r.frames.empty()) throw twin::InputError(kRequest, "frames", "at least one depth frame is needed");
+  if (r.frames.empty()) throw twinpick::InputError(kRequest, "frames", "at least one depth frame is needed");
   std::string why;
   for (size_t f = 0; f < r.frames.size(); ++f) {
     const std::string field = "frames[" + std::to_string(f) + "]";
-    if (!r.frames[f].IsValid(&why)) throw twin::InputError(kRequest, field, why);
-    if (r.frames[f].mask.empty()) throw twin::InputError(kRequest, field + ".mask", "every frame needs the target's mask");
+    if (!r.frames[f].IsValid(&why)) throw twinpick::InputError(kRequest, field, why);
+    if (r.frames[f].mask.empty()) throw twinpick::InputError(kRequest, field + ".mask", "every frame needs the target's mask");
   }
-  if (r.target_label == 0) throw twin::InputError(kRequest, "target_label", "must be in [1, 65535] (0 is the background)");
+  if (r.target_label == 0) throw twinpick::InputError(kRequest, "target_label", "must be in [1, 65535] (0 is the background)");
   int seen = 0;
   const perception::DepthImage& first = r.frames[0];
   for (size_t i = 0; i < first.mask.size(); ++i)
     if (first.mask[i] == r.target_label && first.depth_m[i] > 0.0f) ++seen;
   if (seen < kMinTargetPixels)
-    throw twin::InputError(kRequest, "frames[0].mask",
+    throw twinpick::InputError(kRequest, "frames[0].mask",
                            "only " + std::to_string(seen) + " pixel(s) with the target's label " +
                                std::to_string(r.target_label) + " and a depth; at least " +
                                std::to_string(kMinTargetPixels) + " are needed");
   // The pose estimate: rigid, finite, inside the pick square grown by the region margin.
   const Eigen::Matrix3d R = r.target.X_WO.linear();
   if (!r.target.X_WO.matrix().allFinite() || (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-6)
-    throw twin::InputError(kRequest, "target.X_WO", "must be a finite rigid transform");
-  if (!r.q_capture_rad.allFinite()) throw twin::InputError(kRequest, "q_capture_rad", "must be finite");
+    throw twinpick::InputError(kRequest, "target.X_WO", "must be a finite rigid transform");
+  if (!r.q_capture_rad.allFinite()) throw twinpick::InputError(kRequest, "q_capture_rad", "must be finite");
   if (!r.target.upright_axis_O.allFinite() || r.target.upright_axis_O.norm() < 1e-9)
-    throw twin::InputError(kRequest, "target.upright_axis_O", "must be a finite non-zero vector");
+    throw twinpick::InputError(kRequest, "target.upright_axis_O", "must be a finite non-zero vector");
   const Eigen::Vector3d p = r.target.X_WO.translation();
   const double half = 0.5 * r.cell->pick_area_side_m + r.options.pick_region_margin_m;
   const Eigen::Vector2d c = r.cell->pick_area_centre_W_m;
   if (std::abs(p.x() - c.x()) > half || std::abs(p.y() - c.y()) > half || p.z() < r.cell->table_top_z_m - 0.05 ||
       p.z() > r.cell->table_top_z_m + 0.40)
-    throw twin::InputError(kRequest, "target.X_WO",
+    throw twinpick::InputError(kRequest, "target.X_WO",
                            "position (" + std::to_string(p.x()) + ", " + std::to_string(p.y()) + ", " +
                                std::to_string(p.z()) + ") m is outside the pick region: x in [" +
                                std::to_string(c.x() - half) + ", " + std::to_string(c.x() + half) + "], y in [" +

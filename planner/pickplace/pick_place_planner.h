@@ -7,7 +7,7 @@
 // networks and the options. No scene model, no object meshes, no poses of the other objects:
 // this header cannot reach twin/scene.h (tests/pickplace/no_ground_truth_test.cc). A result
 // carries the plan, its alternatives, the failure class, per-stage timings and the counts the
-// evaluation reports. Expected failures are statuses; bad input throws twin::InputError.
+// evaluation reports. Expected failures are statuses; bad input throws twinpick::InputError.
 #include <functional>
 #include <map>
 #include <memory>
@@ -25,7 +25,7 @@
 #include "planner/perception/tsdf.h"
 #include "twin/gripper_state.h"
 #include "twin/static_cell.h"
-#include "twin/trajectory.h"
+#include "common/trajectory.h"
 
 namespace twinpick::planner::pickplace {
 
@@ -86,7 +86,7 @@ struct PlannerOptions {
   double carried_margin_m = 0.005;             // carried object vs the environment in the transfer
   double robot_filter_margin_m = 0.015;        // depth points this close to the arm's proxies are the arm
   int fill_depth_holes_px = perception::kPlannerFillDepthHolesPx;  // TSDF input: holes filled within this radius
-  void Validate() const;             // throws twin::InputError("pick-place planner options", field, ...)
+  void Validate() const;             // throws twinpick::InputError("pick-place planner options", field, ...)
 };
 
 // The target pose as a pose estimator reports it: the object frame's pose and the object's
@@ -137,7 +137,7 @@ struct PickPlaceResult {
   bool ok = false;
   FailureClass failure = FailureClass::kNone;
   std::string message;
-  twin::JointTrajectory plan;              // the chosen plan (empty when !ok)
+  twinpick::JointTrajectory plan;              // the chosen plan (empty when !ok)
   PlanCandidate chosen;
   std::vector<PlanCandidate> alternatives; // the other survivors, best first (configs only)
   std::map<std::string, double> timings_s; // per stage, and "total"
@@ -156,7 +156,7 @@ class PickPlacePlanner {
  public:
   virtual ~PickPlacePlanner() = default;
   virtual std::string name() const = 0;
-  // Throws twin::InputError for a malformed request (null pointers, bad target, bad options).
+  // Throws twinpick::InputError for a malformed request (null pointers, bad target, bad options).
   virtual PickPlaceResult Plan(const PickPlaceRequest& request) const = 0;
 };
 
@@ -165,7 +165,7 @@ std::unique_ptr<PickPlacePlanner> MakePickPlacePlanner(const std::string& name);
 
 // Checks the request: pointers, frames (valid, each with a mask, the target seen in frames[0]),
 // a finite rigid target pose inside the cell's pick region, the options. Throws
-// twin::InputError naming the field.
+// twinpick::InputError naming the field.
 void ValidateRequest(const PickPlaceRequest& request, bool needs_networks);
 
 // RequestPerception re-centres the TSDF cube on the observed target when the pose estimate's

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::pickplace {
 namespace {
@@ -36,7 +36,7 @@ PlaceTargetKind ParsePlaceTargetKind(const std::string& name) {
   for (PlaceTargetKind k : {PlaceTargetKind::kSinglePose, PlaceTargetKind::kDiscretePoses,
                             PlaceTargetKind::kUprightAnyYaw, PlaceTargetKind::kRegion})
     if (name == ToString(k)) return k;
-  throw twin::InputError("--place-target", "place target", "unknown '" + name + "'; use single, discrete, any-yaw or region");
+  throw twinpick::InputError("--place-target", "place target", "unknown '" + name + "'; use single, discrete, any-yaw or region");
 }
 
 Eigen::Isometry3d UprightPlacePose(const Eigen::Isometry3d& X_WO, const Eigen::Vector3d& upright_axis_O,
@@ -54,7 +54,7 @@ std::vector<ResolvedPlace> ResolvePlaceTargets(const PlaceTarget& target, const 
                                                const Eigen::Vector3d& upright_axis_O,
                                                const Eigen::Vector3d& p_place_target_W_m) {
   if (!(target.clearance_m >= 0.0 && target.clearance_m <= 0.05))
-    throw twin::InputError("--place-target", "clearance_m", "must be in [0, 0.05] m");
+    throw twinpick::InputError("--place-target", "clearance_m", "must be in [0, 0.05] m");
   const Eigen::Isometry3d upright = UprightPlacePose(X_WO_pick, upright_axis_O, p_place_target_W_m, target.clearance_m);
   std::vector<ResolvedPlace> out;
   ResolvedPlace r;
@@ -63,7 +63,7 @@ std::vector<ResolvedPlace> ResolvePlaceTargets(const PlaceTarget& target, const 
     case PlaceTargetKind::kSinglePose:
       if (target.use_X_WO_place) {
         if (!Rigid(target.X_WO_place))
-          throw twin::InputError("--place-target", "X_WO_place", "must be a finite rigid transform");
+          throw twinpick::InputError("--place-target", "X_WO_place", "must be a finite rigid transform");
         r.X_WO_place = target.X_WO_place;
       }
       r.mode = diffik::PlaceMode::kSinglePose;
@@ -71,10 +71,10 @@ std::vector<ResolvedPlace> ResolvePlaceTargets(const PlaceTarget& target, const 
       break;
     case PlaceTargetKind::kDiscretePoses:
       if (target.discrete_X_WO.empty())
-        throw twin::InputError("--place-target", "discrete_X_WO", "a discrete target needs at least one pose");
+        throw twinpick::InputError("--place-target", "discrete_X_WO", "a discrete target needs at least one pose");
       for (size_t i = 0; i < target.discrete_X_WO.size(); ++i) {
         if (!Rigid(target.discrete_X_WO[i]))
-          throw twin::InputError("--place-target", "discrete_X_WO[" + std::to_string(i) + "]",
+          throw twinpick::InputError("--place-target", "discrete_X_WO[" + std::to_string(i) + "]",
                                  "must be a finite rigid transform");
         r.X_WO_place = target.discrete_X_WO[i];
         r.mode = diffik::PlaceMode::kSinglePose;
@@ -89,7 +89,7 @@ std::vector<ResolvedPlace> ResolvePlaceTargets(const PlaceTarget& target, const 
     case PlaceTargetKind::kRegion:
       if (!(target.region_half_extent_m.allFinite() && target.region_half_extent_m.minCoeff() >= 0.0 &&
             target.region_half_extent_m.maxCoeff() <= 0.5))
-        throw twin::InputError("--place-target", "region_half_extent_m", "half extents must be in [0, 0.5] m");
+        throw twinpick::InputError("--place-target", "region_half_extent_m", "half extents must be in [0, 0.5] m");
       // "Anywhere in a region" keeps the object upright; its yaw stays the reference's.
       r.mode = diffik::PlaceMode::kRegion;
       r.region_half_extent_m = target.region_half_extent_m;

@@ -26,7 +26,7 @@ Eigen::Isometry3d UprightPlacePose(const Eigen::Isometry3d& X_WO, const Eigen::V
                                    const Eigen::Vector3d& p_target_W_m, double clearance_m);
 
 // The specs for a target: one for single/any-yaw/region, one per pose for discrete.
-// Throws twin::InputError("--place-target", field, ...) for an empty discrete set, non-rigid
+// Throws twinpick::InputError("--place-target", field, ...) for an empty discrete set, non-rigid
 // poses or negative region extents.
 std::vector<ResolvedPlace> ResolvePlaceTargets(const PlaceTarget& target, const Eigen::Isometry3d& X_WO_pick,
                                                const Eigen::Vector3d& upright_axis_O,

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "twin/gripper_state.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::pickplace {
 
@@ -52,7 +52,7 @@ PlanningWorld BuildPlanningWorld(const PickPlaceRequest& request) {
                                                                    cell.table_top_z_m, dw, on_arm);
   w.object = perception::PerceiveObject(depth);
   if (!w.object.ok)
-    throw twin::InputError("pick-place request", "frames[0].mask",
+    throw twinpick::InputError("pick-place request", "frames[0].mask",
                            "the target shows only " + std::to_string(w.object.observed_points) +
                                " point(s) above the table inside the pick region; at least 20 are needed");
   // Collision shapes: the other objects (observed + hidden) and the target, spheres of half a voxel.

@@ -36,7 +36,7 @@ struct PlanningWorld {
   double build_s = 0.0;                                         // time to build the depth world
 };
 
-// Throws twin::InputError when the request is malformed or the target cannot be perceived
+// Throws twinpick::InputError when the request is malformed or the target cannot be perceived
 // (fewer than 20 target points in the pick region).
 PlanningWorld BuildPlanningWorld(const PickPlaceRequest& request);
 

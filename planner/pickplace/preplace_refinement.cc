@@ -12,7 +12,7 @@
 #include "planner/pickplace/denoising_step.h"
 #include "planner/pickplace/place_targets.h"
 #include "planner/pickplace/planning_world.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::pickplace {
 namespace {
@@ -119,7 +119,7 @@ InHandEstimate EstimateObjectInHand(const perception::DepthImage& image, std::ui
 
 PreplaceResult RefinePlace(const PickPlaceRequest& request, const diffik::PickPlaceConfigurations& plan_configs,
                            const kinematics::Vector7d& q_now_rad, const Eigen::Isometry3d& X_HO) {
-  if (!request.cell) throw twin::InputError("pick-place request", "cell", "must be set (the static cell)");
+  if (!request.cell) throw twinpick::InputError("pick-place request", "cell", "must be set (the static cell)");
   request.options.Validate();
   PlanningWorld world = BuildPlanningWorld(request);
   return RefinePlace(world, request.options, plan_configs, q_now_rad, X_HO);

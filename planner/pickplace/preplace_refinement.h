@@ -15,7 +15,7 @@
 #include "planner/perception/tsdf.h"
 #include "planner/pickplace/pick_place_planner.h"
 #include "planner/pickplace/planning_world.h"
-#include "twin/trajectory.h"
+#include "common/trajectory.h"
 
 namespace twinpick::planner::pickplace {
 
@@ -47,7 +47,7 @@ struct PreplaceResult {
   FailureClass failure = FailureClass::kNone;
   std::string message;
   diffik::PickPlaceConfigurations configs;  // pick part as given, place part re-solved
-  twin::JointTrajectory place_trajectory;   // from q_now (t = 0), gripper closed until the release
+  twinpick::JointTrajectory place_trajectory;   // from q_now (t = 0), gripper closed until the release
   std::map<std::string, double> timings_s;
 };
 

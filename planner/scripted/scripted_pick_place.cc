@@ -8,7 +8,7 @@
 
 #include "planner/scripted/tcp_ik.h"
 #include "twin/gripper_state.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner {
 namespace {
@@ -70,7 +70,7 @@ double WrapPi(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 
 void ScriptedPlanOptions::Validate() const {
   const auto positive = [](double v, const char* field) {
-    if (!(v > 0.0 && v < 100.0)) throw twin::InputError("scripted planner options", field, "must be in (0, 100)");
+    if (!(v > 0.0 && v < 100.0)) throw twinpick::InputError("scripted planner options", field, "must be in (0, 100)");
   };
   positive(joint_speed_rad_s, "joint_speed_rad_s");
   positive(tcp_speed_m_s, "tcp_speed_m_s");
@@ -92,7 +92,7 @@ ScriptedPlanResult PlanScriptedPickPlace(const mjModel& m, const mjData& d, cons
   const auto t_start = Clock::now();
   ScriptedPlanResult result;
   if (target_object < 0 || target_object >= static_cast<int>(idx.object_bodies.size()))
-    throw twin::InputError("plan", "target_object", "must index one of the scene's objects");
+    throw twinpick::InputError("plan", "target_object", "must index one of the scene's objects");
   twin::DataPtr scratch(mj_copyData(nullptr, &m, &d));
 
   // Target shape in the world: base, top, and the narrowest horizontal direction near the top.
@@ -205,7 +205,7 @@ ScriptedPlanResult PlanScriptedPickPlace(const mjModel& m, const mjData& d, cons
       const size_t a = std::min(static_cast<size_t>(u), s.waypoints.size() - 1);
       const size_t b = std::min(a + 1, s.waypoints.size() - 1);
       const double f = u - static_cast<double>(a);
-      twin::TrajectoryPoint p;
+      twinpick::TrajectoryPoint p;
       p.t_s = t0 + tau * s.duration_s;
       for (int j = 0; j < 7; ++j) p.q_rad[j] = s.waypoints[a][j] + f * (s.waypoints[b][j] - s.waypoints[a][j]);
       p.gripper = s.gripper;

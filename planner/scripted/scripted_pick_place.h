@@ -9,7 +9,7 @@
 #include <Eigen/Core>
 
 #include "twin/cell_model.h"
-#include "twin/trajectory.h"
+#include "common/trajectory.h"
 
 namespace twinpick::planner {
 
@@ -26,13 +26,13 @@ struct ScriptedPlanOptions {
   double close_dwell_s = 1.2;         // wait for the gripper to close
   double open_dwell_s = 0.8;          // wait for the gripper to open
   double max_object_width_m = 0.080;  // 2F-85 stroke minus margin
-  void Validate() const;              // throws twin::InputError
+  void Validate() const;              // throws twinpick::InputError
 };
 
 struct ScriptedPlanResult {
   bool ok = false;
   std::string message;                // why it failed, or a summary
-  twin::JointTrajectory plan;
+  twinpick::JointTrajectory plan;
   double grasp_width_m = 0.0;
   std::map<std::string, double> timings_s;
 };

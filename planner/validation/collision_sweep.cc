@@ -11,7 +11,7 @@ namespace {
 using kinematics::ArmKinematics;
 using kinematics::Vector7d;
 
-Vector7d Q(const twin::TrajectoryPoint& p) { return Eigen::Map<const Vector7d>(p.q_rad.data()); }
+Vector7d Q(const twinpick::TrajectoryPoint& p) { return Eigen::Map<const Vector7d>(p.q_rad.data()); }
 
 // The TCP and every proxy endpoint in world at one configuration.
 void TrackedPoints(const ArmKinematics& kin, const ArmKinematics::Frames& f, std::vector<Eigen::Vector3d>* pts) {
@@ -65,7 +65,7 @@ CheckResult Finish(EpisodeCollector& c, const std::string& id, const std::string
 
 }  // namespace
 
-SweepResult SweepCollisions(const twin::JointTrajectory& plan, SceneGeometry& geometry, int target,
+SweepResult SweepCollisions(const twinpick::JointTrajectory& plan, SceneGeometry& geometry, int target,
                             const GripperEvent* close, const SweepOptions& options) {
   SweepResult out;
   const ArmKinematics& kin = geometry.kinematics();

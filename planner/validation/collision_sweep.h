@@ -16,7 +16,7 @@
 #include "planner/validation/check_result.h"
 #include "planner/validation/gripper_events.h"
 #include "planner/validation/scene_geometry.h"
-#include "twin/trajectory.h"
+#include "common/trajectory.h"
 
 namespace twinpick::planner::validation {
 
@@ -45,7 +45,7 @@ struct SweepResult {
 };
 
 // close: the plan's first close event (nullptr: the target is an obstacle throughout).
-SweepResult SweepCollisions(const twin::JointTrajectory& plan, SceneGeometry& geometry, int target,
+SweepResult SweepCollisions(const twinpick::JointTrajectory& plan, SceneGeometry& geometry, int target,
                             const GripperEvent* close, const SweepOptions& options = {});
 
 }  // namespace twinpick::planner::validation

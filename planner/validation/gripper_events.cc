@@ -7,10 +7,10 @@
 namespace twinpick::planner::validation {
 namespace {
 
-kinematics::Vector7d Q(const twin::TrajectoryPoint& p) { return Eigen::Map<const kinematics::Vector7d>(p.q_rad.data()); }
+kinematics::Vector7d Q(const twinpick::TrajectoryPoint& p) { return Eigen::Map<const kinematics::Vector7d>(p.q_rad.data()); }
 
 // Largest TCP distance from the knot's TCP over the knots within window_s after it.
-double TravelAfter(const twin::JointTrajectory& plan, const kinematics::ArmKinematics& kin, size_t knot,
+double TravelAfter(const twinpick::JointTrajectory& plan, const kinematics::ArmKinematics& kin, size_t knot,
                    double window_s, double* t_worst) {
   const Eigen::Vector3d p0 = kin.TcpPose(Q(plan[knot])).translation();
   double worst = 0.0;
@@ -40,7 +40,7 @@ Violation Make(double t, const std::string& where, double value, double limit, c
 
 }  // namespace
 
-std::vector<GripperEvent> FindGripperEvents(const twin::JointTrajectory& plan, const kinematics::ArmKinematics& kin) {
+std::vector<GripperEvent> FindGripperEvents(const twinpick::JointTrajectory& plan, const kinematics::ArmKinematics& kin) {
   std::vector<GripperEvent> events;
   for (size_t i = 1; i < plan.size(); ++i) {
     const bool was = plan[i - 1].gripper >= kGripperClosedThreshold, is = plan[i].gripper >= kGripperClosedThreshold;
@@ -55,7 +55,7 @@ std::vector<GripperEvent> FindGripperEvents(const twin::JointTrajectory& plan, c
   return events;
 }
 
-CheckResult CheckGripperEvents(const twin::JointTrajectory& plan, const std::vector<GripperEvent>& events,
+CheckResult CheckGripperEvents(const twinpick::JointTrajectory& plan, const std::vector<GripperEvent>& events,
                                const SceneGeometry& geometry, int target, const Eigen::Vector3d& p_place_W,
                                const GripperCheckOptions& options) {
   CheckResult r;

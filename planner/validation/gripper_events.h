@@ -8,7 +8,7 @@
 
 #include "planner/validation/check_result.h"
 #include "planner/validation/scene_geometry.h"
-#include "twin/trajectory.h"
+#include "common/trajectory.h"
 
 namespace twinpick::planner::validation {
 
@@ -21,7 +21,7 @@ struct GripperEvent {
   Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();  // TCP at that knot
 };
 
-std::vector<GripperEvent> FindGripperEvents(const twin::JointTrajectory& plan, const kinematics::ArmKinematics& kin);
+std::vector<GripperEvent> FindGripperEvents(const twinpick::JointTrajectory& plan, const kinematics::ArmKinematics& kin);
 
 struct GripperCheckOptions {
   double grasp_tolerance_m = 0.01;   // TCP at most this far outside the target's bounding box at the close
@@ -33,7 +33,7 @@ struct GripperCheckOptions {
 };
 
 // Check id "gripper". target: index into geometry.objects(); p_place_W: the scene's place target.
-CheckResult CheckGripperEvents(const twin::JointTrajectory& plan, const std::vector<GripperEvent>& events,
+CheckResult CheckGripperEvents(const twinpick::JointTrajectory& plan, const std::vector<GripperEvent>& events,
                                const SceneGeometry& geometry, int target, const Eigen::Vector3d& p_place_W,
                                const GripperCheckOptions& options = {});
 

@@ -65,7 +65,7 @@ KinematicLimits KinematicLimits::Panda(const std::array<double, 7>& q_min_rad, c
   return l;
 }
 
-JointDerivatives ComputeDerivatives(const twin::JointTrajectory& plan) {
+JointDerivatives ComputeDerivatives(const twinpick::JointTrajectory& plan) {
   JointDerivatives d;
   const size_t n = plan.size();
   if (n < 2) return d;
@@ -101,7 +101,7 @@ JointDerivatives ComputeDerivatives(const twin::JointTrajectory& plan) {
   return d;
 }
 
-std::vector<CheckResult> CheckKinematicLimits(const twin::JointTrajectory& plan, const KinematicLimits& limits,
+std::vector<CheckResult> CheckKinematicLimits(const twinpick::JointTrajectory& plan, const KinematicLimits& limits,
                                               const JointDerivatives& derivatives) {
   std::vector<CheckResult> out;
   // Position: every knot inside [q_min, q_max] (linear interpolation cannot leave the hull of two knots).

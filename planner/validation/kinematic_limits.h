@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "planner/validation/check_result.h"
-#include "twin/trajectory.h"
+#include "common/trajectory.h"
 
 namespace twinpick::planner::validation {
 
@@ -32,11 +32,11 @@ struct JointDerivatives {
   std::vector<double> t_v_s, t_a_s, t_j_s;
   std::vector<std::array<double, 7>> v_rad_s, a_rad_s2, j_rad_s3;
 };
-JointDerivatives ComputeDerivatives(const twin::JointTrajectory& plan);
+JointDerivatives ComputeDerivatives(const twinpick::JointTrajectory& plan);
 
 // The four limit checks (ids "position", "velocity", "acceleration", "jerk"). The plan must
 // be structurally valid (>= 2 knots, finite, strictly increasing time: app/plan_input.h).
-std::vector<CheckResult> CheckKinematicLimits(const twin::JointTrajectory& plan, const KinematicLimits& limits,
+std::vector<CheckResult> CheckKinematicLimits(const twinpick::JointTrajectory& plan, const KinematicLimits& limits,
                                               const JointDerivatives& derivatives);
 
 }  // namespace twinpick::planner::validation

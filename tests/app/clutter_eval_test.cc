@@ -9,22 +9,22 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "app/clutter_protocol.h"
-#include "app/eval_merge.h"
-#include "app/evaluation.h"
-#include "app/histogram_image.h"
-#include "app/preplace_eval.h"
-#include "app/scene_planning.h"
+#include "workflows/evaluation/clutter_protocol.h"
+#include "workflows/evaluation/eval_merge.h"
+#include "workflows/evaluation/evaluation.h"
+#include "workflows/report/histogram_image.h"
+#include "workflows/evaluation/preplace_eval.h"
+#include "workflows/evaluation/scene_planning.h"
 #include "twin/data_paths.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 #include "twin/object_catalog.h"
 
 namespace twinpick {
 namespace {
 
 // The protocol's default options (one named object: GCC 12 misreports temporaries of it).
-const app::ClutterOptions& DefaultOptions() {
-  static const app::ClutterOptions options;
+const workflows::ClutterOptions& DefaultOptions() {
+  static const workflows::ClutterOptions options;
   return options;
 }
 
@@ -40,14 +40,14 @@ twin::Scene TwoObjectScene(unsigned long long seed) {
   return twin::GenerateScene(1, seed, catalog, twin::MjcfDir(), options);
 }
 
-app::TrialPlanner Oracle() {
-  return [](const twin::Scene& scene) { return app::PlanScene("oracle", scene); };
+workflows::TrialPlanner Oracle() {
+  return [](const twin::Scene& scene) { return workflows::PlanScene("oracle", scene); };
 }
 
 TEST(ClutterProtocol, RemovesThePlacedObjectAndPlansTheNext) {
   const twin::Scene scene = TwoObjectScene(3);
   ASSERT_EQ(scene.objects.size(), 2u);
-  const auto trials = app::RunClutterScene(scene, 0, Oracle(), DefaultOptions(), {}, nullptr);
+  const auto trials = workflows::RunClutterScene(scene, 0, Oracle(), DefaultOptions(), {}, nullptr);
   ASSERT_GE(trials.size(), 2u);
   // The first target is the generated scene's (highest centroid); it is placed and removed.
   EXPECT_EQ(trials[0].target_original_index, scene.target_object);
@@ -66,7 +66,7 @@ TEST(ClutterProtocol, TwoConsecutiveFailuresEndTheSceneAndItResumesFromATrial) {
   // The rack's place target moved 1.6 m from the base: no plan can reach it.
   twin::Scene scene = TwoObjectScene(3);
   scene.place_target_W_m = Eigen::Vector3d(1.6, -0.4, 0.3);
-  const auto trials = app::RunClutterScene(scene, 7, Oracle(), DefaultOptions(), {}, nullptr);
+  const auto trials = workflows::RunClutterScene(scene, 7, Oracle(), DefaultOptions(), {}, nullptr);
   ASSERT_EQ(trials.size(), 2u);
   for (const auto& t : trials) {
     EXPECT_NE(t.outcome, "success");
@@ -81,15 +81,15 @@ TEST(ClutterProtocol, TwoConsecutiveFailuresEndTheSceneAndItResumesFromATrial) {
 
   // Continuing from the first trial (a checkpoint) gives the same second trial.
   int calls = 0;
-  const auto resumed = app::RunClutterScene(scene, 7, Oracle(), DefaultOptions(), {trials[0]},
-                                            [&calls](const app::TrialRecord&) { ++calls; });
+  const auto resumed = workflows::RunClutterScene(scene, 7, Oracle(), DefaultOptions(), {trials[0]},
+                                            [&calls](const workflows::TrialRecord&) { ++calls; });
   EXPECT_EQ(calls, 1);
   ASSERT_EQ(resumed.size(), 2u);
   EXPECT_EQ(resumed[1].outcome, trials[1].outcome);
   EXPECT_EQ(resumed[1].target, trials[1].target);
   EXPECT_TRUE(resumed[1].scene_done);
   // A finished scene is not run again.
-  const auto finished = app::RunClutterScene(scene, 7, Oracle(), DefaultOptions(), trials, nullptr);
+  const auto finished = workflows::RunClutterScene(scene, 7, Oracle(), DefaultOptions(), trials, nullptr);
   EXPECT_EQ(finished.size(), 2u);
 }
 
@@ -105,18 +105,18 @@ TEST(ClutterProtocol, PreplaceRefinementReEstimatesTheObjectInTheHandAndPlaces) 
   // converges there; of seeds 1-13 it does on 1, 4 and 6 only (the others: ICP rms 5-7 mm, above
   // the acceptance; docs/results.md, issue 12).
   const twin::Scene scene = twin::GenerateScene(1, 4, catalog, twin::MjcfDir(), one);
-  const app::ScenePlan plan = app::PlanScene("diffusion", scene);
+  const workflows::ScenePlan plan = workflows::PlanScene("diffusion", scene);
   ASSERT_TRUE(plan.ok) << plan.message;
   ASSERT_FALSE(plan.frames.empty());
   twin::ModelPtr model = twin::LoadSceneModel(scene, twin::MjcfDir());
   const twin::CellIndex idx = twin::CellIndex::Resolve(*model);
-  app::PlanStructure ps;
-  ASSERT_TRUE(app::FindPlanStructure(*model, idx, plan.plan.planned, &ps));
+  workflows::PlanStructure ps;
+  ASSERT_TRUE(workflows::FindPlanStructure(*model, idx, plan.plan.planned, &ps));
   EXPECT_LT(ps.close_knot, ps.place_entry_knot);
   EXPECT_LT(ps.place_entry_knot, ps.open_knot);
-  app::ClutterOptions options;
+  workflows::ClutterOptions options;
   options.preplace_refine = true;
-  const auto trials = app::RunClutterScene(scene, 0, [&plan](const twin::Scene&) { return plan; }, options, {}, nullptr);
+  const auto trials = workflows::RunClutterScene(scene, 0, [&plan](const twin::Scene&) { return plan; }, options, {}, nullptr);
   ASSERT_EQ(trials.size(), 1u);
   EXPECT_EQ(trials[0].outcome, "success") << trials[0].message;
   EXPECT_NE(trials[0].message.find("place re-solved"), std::string::npos) << trials[0].message;
@@ -128,24 +128,24 @@ TEST(ClutterProtocol, PreplaceRefinementReEstimatesTheObjectInTheHandAndPlaces) 
 }
 
 TEST(ClutterProtocol, PlannerFailuresMapToTheEvaluationClasses) {
-  EXPECT_EQ(app::PlanFailureClass("no grasp"), "no candidate");
-  EXPECT_EQ(app::PlanFailureClass("IK"), "IK");
-  EXPECT_EQ(app::PlanFailureClass("invalid grasp"), "invalid grasp");
-  EXPECT_EQ(app::PlanFailureClass("PRM"), "PRM");
-  EXPECT_EQ(app::PlanFailureClass("something new"), "other");
+  EXPECT_EQ(workflows::PlanFailureClass("no grasp"), "no candidate");
+  EXPECT_EQ(workflows::PlanFailureClass("IK"), "IK");
+  EXPECT_EQ(workflows::PlanFailureClass("invalid grasp"), "invalid grasp");
+  EXPECT_EQ(workflows::PlanFailureClass("PRM"), "PRM");
+  EXPECT_EQ(workflows::PlanFailureClass("something new"), "other");
   twin::Verdict v;
   v.success = true;
-  EXPECT_EQ(app::VerdictClass(v), "success");
+  EXPECT_EQ(workflows::VerdictClass(v), "success");
   v.success = false;
   v.dropped = true;
-  EXPECT_EQ(app::VerdictClass(v), "drop");
+  EXPECT_EQ(workflows::VerdictClass(v), "drop");
   v.dropped = false;
   v.tilt_deg = 40.0;
-  EXPECT_EQ(app::VerdictClass(v), "tipped");
+  EXPECT_EQ(workflows::VerdictClass(v), "tipped");
 }
 
-app::TrialRecord Trial(int scene, int objects, const std::string& outcome, double plan_s, int pick = 0) {
-  app::TrialRecord t;
+workflows::TrialRecord Trial(int scene, int objects, const std::string& outcome, double plan_s, int pick = 0) {
+  workflows::TrialRecord t;
   t.scene_index = scene;
   t.scene_objects = objects;
   t.outcome = outcome;
@@ -157,11 +157,11 @@ app::TrialRecord Trial(int scene, int objects, const std::string& outcome, doubl
 TEST(EvaluationSummary, SuccessAndClearRatios) {
   // Scene 0: 3 objects, two placed then two failures; scene 1: 2 objects, one placed, then
   // two failures; scene 2: 1 object, two failures.
-  const std::vector<app::TrialRecord> trials = {
+  const std::vector<workflows::TrialRecord> trials = {
       Trial(0, 3, "success", 1.0, 2), Trial(0, 3, "success", 2.0, 4), Trial(0, 3, "drop", 3.0),
       Trial(0, 3, "drop", 4.0),       Trial(1, 2, "success", 5.0),    Trial(1, 2, "tipped", 6.0),
       Trial(1, 2, "IK", 7.0),         Trial(2, 1, "no candidate", 8.0), Trial(2, 1, "PRM", 9.0)};
-  const app::EvaluationSummary s = app::Summarise(trials);
+  const workflows::EvaluationSummary s = workflows::Summarise(trials);
   EXPECT_EQ(s.scenes, 3);
   EXPECT_EQ(s.trials, 9);
   EXPECT_EQ(s.objects, 6);
@@ -174,60 +174,61 @@ TEST(EvaluationSummary, SuccessAndClearRatios) {
   EXPECT_DOUBLE_EQ(s.pick_solves_mean, 6.0 / 9.0);
   EXPECT_EQ(s.outcomes.at("drop"), 2);
   EXPECT_EQ(s.outcomes.at("success"), 3);
-  const std::string row = app::SummaryTableRow("x", s);
-  EXPECT_NE(row.find("| 33.3 | 50.0 |"), std::string::npos) << row;
+  const std::string row = workflows::SummaryTableRow("x", s);
+  // SR 3/9 and CR 3/6, each with its Wilson 95 % interval (by hand: 12.1-64.6 %, 18.8-81.2 %).
+  EXPECT_NE(row.find("| 33.3 | 12.1-64.6 | 50.0 | 18.8-81.2 |"), std::string::npos) << row;
   // A trial survives the JSON round trip (the checkpoint).
-  app::TrialRecord t = trials[0];
+  workflows::TrialRecord t = trials[0];
   t.left_after.push_back({1, twin::PoseWxyz{{0.1, 0.2, 0.3}, {0.5, 0.5, 0.5, 0.5}}});
   t.stage_s.emplace_back("plan_total", 0.25);
-  const app::TrialRecord back = app::TrialFromJson(app::ToJson(t));
-  EXPECT_EQ(app::ToJson(back), app::ToJson(t));
+  const workflows::TrialRecord back = workflows::TrialFromJson(workflows::ToJson(t));
+  EXPECT_EQ(workflows::ToJson(back), workflows::ToJson(t));
 }
 
 TEST(EvaluationConfig, ShardsAndFlagsAreChecked) {
-  app::EvaluationConfig c;
+  workflows::EvaluationConfig c;
   c.out_dir = "/tmp/unused";
-  app::ParseShard("2/5", &c);
+  workflows::ParseShard("2/5", &c);
   EXPECT_EQ(c.shard_index, 2);
   EXPECT_EQ(c.shard_count, 5);
   EXPECT_TRUE(c.OwnsScene(7));
   EXPECT_FALSE(c.OwnsScene(8));
   for (const char* bad : {"5/5", "x/2", "1", "/2", "-1/2", "0/0", "1/2/3"})
-    EXPECT_THROW(app::ParseShard(bad, &c), twin::InputError) << bad;
+    EXPECT_THROW(workflows::ParseShard(bad, &c), twinpick::InputError) << bad;
   c.shard_index = 0;
   c.shard_count = 1;
   EXPECT_NO_THROW(c.Validate());
   // Each bad value is refused naming its flag.
-  const std::vector<std::pair<std::function<void(app::EvaluationConfig&)>, std::string>> bad = {
-      {[](app::EvaluationConfig& x) { x.scenario = 4; }, "--scenario"},
-      {[](app::EvaluationConfig& x) { x.scenes = 0; }, "--scenes"},
-      {[](app::EvaluationConfig& x) { x.min_objects = 0; }, "--min-objects"},
-      {[](app::EvaluationConfig& x) { x.max_objects = 6; }, "--max-objects"},
-      {[](app::EvaluationConfig& x) { x.shard_index = 3; }, "--shard"},
-      {[](app::EvaluationConfig& x) { x.planner = "magic"; }, "--planner"},
-      {[](app::EvaluationConfig& x) { x.no_grs_sort = true; }, "--no-grs-sort"},  // diffusion only
-      {[](app::EvaluationConfig& x) { x.no_valid_mask = true; }, "--no-valid-mask"},
-      {[](app::EvaluationConfig& x) { x.no_bin_conditioning = true; }, "--no-bin-conditioning"},
-      {[](app::EvaluationConfig& x) { x.weights = "/nonexistent.pt"; }, "--weights"},
-      {[](app::EvaluationConfig& x) { x.catalog = "/nonexistent_catalog.json"; }, "--objects"},
-      {[](app::EvaluationConfig& x) { x.out_dir.clear(); }, "--out"}};
+  const std::vector<std::pair<std::function<void(workflows::EvaluationConfig&)>, std::string>> bad = {
+      {[](workflows::EvaluationConfig& x) { x.scenario = 4; }, "--scenario"},
+      {[](workflows::EvaluationConfig& x) { x.scenes = 0; }, "--scenes"},
+      {[](workflows::EvaluationConfig& x) { x.min_objects = 0; }, "--min-objects"},
+      {[](workflows::EvaluationConfig& x) { x.max_objects = 6; }, "--max-objects"},
+      {[](workflows::EvaluationConfig& x) { x.shard_index = 3; }, "--shard"},
+      {[](workflows::EvaluationConfig& x) { x.planner = "magic"; }, "--planner"},
+      {[](workflows::EvaluationConfig& x) { x.no_grs_sort = true; }, "--no-grs-sort"},  // diffusion only
+      {[](workflows::EvaluationConfig& x) { x.no_valid_mask = true; }, "--no-valid-mask"},
+      {[](workflows::EvaluationConfig& x) { x.no_bin_conditioning = true; }, "--no-bin-conditioning"},
+      {[](workflows::EvaluationConfig& x) { x.weights = "/nonexistent.pt"; }, "--weights"},
+      {[](workflows::EvaluationConfig& x) { x.catalog = "/nonexistent_catalog.json"; }, "--objects"},
+      {[](workflows::EvaluationConfig& x) { x.out_dir.clear(); }, "--out"}};
   for (const auto& [change, flag] : bad) {
-    app::EvaluationConfig x = c;
+    workflows::EvaluationConfig x = c;
     change(x);
     try {
       x.Validate();
       ADD_FAILURE() << flag << " accepted";
-    } catch (const twin::InputError& e) {
+    } catch (const twinpick::InputError& e) {
       EXPECT_NE(std::string(e.what()).find(flag), std::string::npos) << e.what();
     }
   }
 }
 
 TEST(HistogramImage, DrawsAxesBarsAndBothSeries) {
-  app::HistogramSeries a{"diffusion", {0.1, 0.2, 0.2, 0.3, 0.25, 0.22}};
-  app::HistogramSeries b{"baseline", {0.5, 0.6, 0.9, 1.2, 0.7}};
-  app::HistogramOptions options;
-  const std::vector<unsigned char> png = app::RenderHistogramPng({a, b}, options);
+  workflows::HistogramSeries a{"diffusion", {0.1, 0.2, 0.2, 0.3, 0.25, 0.22}};
+  workflows::HistogramSeries b{"baseline", {0.5, 0.6, 0.9, 1.2, 0.7}};
+  workflows::HistogramOptions options;
+  const std::vector<unsigned char> png = workflows::RenderHistogramPng({a, b}, options);
   const cv::Mat img = cv::imdecode(png, cv::IMREAD_COLOR);
   ASSERT_FALSE(img.empty());
   EXPECT_EQ(img.cols, options.width_px);
@@ -246,7 +247,7 @@ TEST(HistogramImage, DrawsAxesBarsAndBothSeries) {
   EXPECT_GT(orangeish, 500);
   // Written atomically to a file.
   const fs::path path = fs::temp_directory_path() / ("twinpick_hist_" + std::to_string(::getpid()) + ".png");
-  app::WriteHistogramPng(path.string(), {a}, options);
+  workflows::WriteHistogramPng(path.string(), {a}, options);
   EXPECT_FALSE(cv::imread(path.string()).empty());
   fs::remove(path);
 }
@@ -259,27 +260,27 @@ namespace {
 
 TEST(EvaluationStatistics, Wilson95MatchesTheTextbookValues) {
   // 8 of 10: 0.490 - 0.943; 0 of 20: 0 - 0.161; 50 of 50: 0.929 - 1.
-  auto [lo, hi] = app::Wilson95(8, 10);
+  auto [lo, hi] = workflows::Wilson95(8, 10);
   EXPECT_NEAR(lo, 0.490, 0.001);
   EXPECT_NEAR(hi, 0.943, 0.001);
-  std::tie(lo, hi) = app::Wilson95(0, 20);
+  std::tie(lo, hi) = workflows::Wilson95(0, 20);
   EXPECT_NEAR(lo, 0.0, 1e-12);
   EXPECT_NEAR(hi, 0.161, 0.001);
-  std::tie(lo, hi) = app::Wilson95(50, 50);
+  std::tie(lo, hi) = workflows::Wilson95(50, 50);
   EXPECT_NEAR(lo, 0.929, 0.001);
   EXPECT_NEAR(hi, 1.0, 1e-12);
-  std::tie(lo, hi) = app::Wilson95(0, 0);
+  std::tie(lo, hi) = workflows::Wilson95(0, 0);
   EXPECT_EQ(lo, 0.0);
   EXPECT_EQ(hi, 1.0);
 }
 
 TEST(EvaluationStatistics, PairedComparisonCountsFirstTrialsAndMcNemar) {
   // 10 scenes: both succeed on 3, only A on 6, only B on 0, neither on 1 -> exact p = 2 / 2^6.
-  app::MergedEvaluation a, b;
+  workflows::MergedEvaluation a, b;
   a.config.scenes = b.config.scenes = 10;
   b.config.planner = "baseline";
   for (int k = 0; k < 10; ++k) {
-    app::TrialRecord t;
+    workflows::TrialRecord t;
     t.scene_index = k;
     t.trial = 0;
     t.outcome = k < 9 ? "success" : "drop";
@@ -290,8 +291,8 @@ TEST(EvaluationStatistics, PairedComparisonCountsFirstTrialsAndMcNemar) {
     t.outcome = "success";
     b.trials.push_back(t);
   }
-  app::PairedComparison c;
-  ASSERT_TRUE(app::ComparePaired(a, b, &c));
+  workflows::PairedComparison c;
+  ASSERT_TRUE(workflows::ComparePaired(a, b, &c));
   EXPECT_EQ(c.both, 3);
   EXPECT_EQ(c.only_a, 6);
   EXPECT_EQ(c.only_b, 0);
@@ -299,7 +300,7 @@ TEST(EvaluationStatistics, PairedComparisonCountsFirstTrialsAndMcNemar) {
   EXPECT_NEAR(c.mcnemar_p, 2.0 / 64.0, 1e-12);
   // Other scenes: no comparison.
   b.config.seed = 99;
-  EXPECT_FALSE(app::ComparePaired(a, b, &c));
+  EXPECT_FALSE(workflows::ComparePaired(a, b, &c));
 }
 
 }  // namespace

@@ -11,14 +11,14 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "app/grasp_evaluation.h"
-#include "app/perception_frame.h"
+#include "workflows/evaluation/grasp_evaluation.h"
+#include "workflows/validation/perception_frame.h"
 #include "tests/app/run_twinpick.h"
 #include "tests/render/skip_without_egl.h"
 #include "twin/cell_model.h"
 #include "twin/data_paths.h"
 #include "twin/gripper_state.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 #include "twin/object_catalog.h"
 #include "twin/render/offscreen_renderer.h"
 #include "twin/render/sensor_frame.h"
@@ -93,7 +93,7 @@ TEST(PerceptionOnTwinRender, TargetSurfaceAndInteriorInBothVolumes) {
   const render::SensorFrame frame = render::CaptureSensorFrame(renderer, *data, "cam_pick");
 
   // The conversion is an exact copy.
-  const auto image = app::ToDepthImage(frame);
+  const auto image = workflows::ToDepthImage(frame);
   ASSERT_EQ(image.width_px, 640);
   ASSERT_EQ(image.height_px, 480);
   EXPECT_DOUBLE_EQ(image.fx_px, frame.intrinsics.fx_px);
@@ -105,7 +105,7 @@ TEST(PerceptionOnTwinRender, TargetSurfaceAndInteriorInBothVolumes) {
   }
 
   const int target = scene.target_object;
-  const PerceptionInput input = app::PerceiveTarget(renderer, *model, *data, target);
+  const PerceptionInput input = workflows::PerceiveTarget(renderer, *model, *data, target);
   const Eigen::Vector3d p_target = frame.objects.at(target).p_WO_m;
   EXPECT_TRUE(input.p_target_W_m.isApprox(p_target));
   EXPECT_TRUE(input.scene.origin_W_m.isApprox(planner::perception::CubeOriginForTarget(p_target, 0.0)));
@@ -155,7 +155,7 @@ TEST(PerceptionOnTwinRender, TargetSurfaceAndInteriorInBothVolumes) {
   EXPECT_EQ(input.scene.At(i, j, 39), 1.0f);
 
   // Unknown target index.
-  EXPECT_THROW(app::PerceiveTarget(renderer, *model, *data, 7), twin::InputError);
+  EXPECT_THROW(workflows::PerceiveTarget(renderer, *model, *data, 7), twinpick::InputError);
 }
 
 TEST(GraspEvalCommand, BadFlagsExitTwo) {

@@ -13,6 +13,17 @@ struct RunResult {
   std::string output;  // stdout + stderr
 };
 
+// Run a shell command line; exit code and stdout + stderr.
+inline RunResult RunShell(const std::string& command) {
+  RunResult r;
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), pipe) != nullptr) r.output += buf.data();
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
 // Run the twinpick binary with arguments (and an optional environment prefix "VAR=value").
 inline RunResult RunTwinpick(const std::string& args, const std::string& env = "") {
   const std::string cmd = env + " " + TWINPICK_TWINPICK_EXE + " " + args + " 2>&1";

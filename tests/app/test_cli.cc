@@ -44,7 +44,7 @@ class CliTest : public ::testing::Test {
     good_.meta.planner = "test";
     good_.meta.target_object = scene_.target_object;
     for (int i = 0; i < 3; ++i) {
-      twin::TrajectoryPoint p;
+      twinpick::TrajectoryPoint p;
       p.t_s = 0.5 * i;
       p.q_rad = planner::ReadyConfiguration();
       p.q_rad[0] += 0.1 * i;

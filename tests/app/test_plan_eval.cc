@@ -95,7 +95,7 @@ TEST(EvalCommand, ClutterProtocolShardsMergeAndResume) {
                                          "drop", "tipped", "not on rack", "off target", "not released",
                                          "robot contact", "other"};
   for (const auto& t : results["trials"]) EXPECT_TRUE(classes.count(t["outcome"].get<std::string>())) << t;
-  EXPECT_NE(ReadText(dir / "whole" / "results.md").find("| SR % | CR % |"), std::string::npos);
+  EXPECT_NE(ReadText(dir / "whole" / "results.md").find("| SR % | SR 95 % interval | CR % | CR 95 % interval |"), std::string::npos);
 
   // Two shards; the second is interrupted after its first trial, mid-write of the next, and the
   // same command resumes it (mid-scene, from the checkpointed state).

@@ -117,7 +117,7 @@ void BM_MotionTimeParametrizationDense200(benchmark::State& state) {
   }
   const motion::TimingOptions timing;
   for (auto _ : state) {
-    twin::JointTrajectory traj;
+    twinpick::JointTrajectory traj;
     motion::AppendTimedPath(path, 0.0, timing, &traj);
     benchmark::DoNotOptimize(traj.data());
   }

@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "app/scene_planning.h"
-#include "app/sensor_capture.h"
+#include "workflows/evaluation/scene_planning.h"
+#include "workflows/validation/sensor_capture.h"
 #include "planner/pickplace/pick_place_planner.h"
 #include "twin/data_paths.h"
 #include "twin/render/frame_io.h"
@@ -43,7 +43,7 @@ std::vector<RecordedRequest> LoadRequests(int scenario) {
   for (const auto& f : folders) {
     const render::TargetSpec target = render::ReadTargetSpec(f.string());
     const render::SensorFrame frame = render::ReadSensorFrameFiles(f.string(), target.camera);
-    out.push_back({f.filename().string(), {app::TargetOnlyImage(frame, target.mask_label)},
+    out.push_back({f.filename().string(), {workflows::TargetOnlyImage(frame, target.mask_label)},
                    {target.X_WO, target.upright_axis_O}});
   }
   return out;
@@ -66,12 +66,12 @@ void BM_PipelineRecordedRequests(benchmark::State& state) {
     state.SkipWithError("no recorded requests in assets/bench_requests");
     return;
   }
-  app::PlanSceneOptions options;
+  workflows::PlanSceneOptions options;
   options.planner.threads = static_cast<int>(state.range(2));
   double load_s = 0.0;
   std::string label;
-  const auto networks = app::LoadPlannerNetworks(options, &load_s, &label);
-  const twin::StaticCell& cell = app::CachedStaticCell(scenario);
+  const auto networks = workflows::LoadPlannerNetworks(options, &load_s, &label);
+  const twin::StaticCell& cell = workflows::CachedStaticCell(scenario);
   const auto planner = planner::pickplace::MakePickPlacePlanner(planner_name);
   std::vector<double> times_ms;
   int plans = 0;
@@ -80,7 +80,7 @@ void BM_PipelineRecordedRequests(benchmark::State& state) {
   // Every request once per iteration; per-request wall times for the median and p95.
   for (auto _ : state) {
     for (const RecordedRequest& r : requests) {
-      const auto request = app::MakeSensorRequest(r.frames, r.estimate, cell, networks.get(), options.planner);
+      const auto request = workflows::MakeSensorRequest(r.frames, r.estimate, cell, networks.get(), options.planner);
       const auto t0 = std::chrono::steady_clock::now();
       const auto result = planner->Plan(request);
       times_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());

@@ -6,7 +6,7 @@
 #include <chrono>
 #include <filesystem>
 
-#include "app/run_recorder.h"
+#include "workflows/validation/run_recorder.h"
 #include "planner/scripted/scripted_pick_place.h"
 #include "twin/cell_model.h"
 #include "twin/data_paths.h"
@@ -69,11 +69,11 @@ void ReplayBench(benchmark::State& state, bool video) {
     const auto t0 = std::chrono::steady_clock::now();
     twin::ExecutionResult r;
     if (video) {
-      app::VideoOptions vo;
+      workflows::VideoOptions vo;
       vo.enabled = true;
       const std::string dir = "/tmp/twinpick_bench_video";
       std::filesystem::create_directories(dir);
-      app::RunRecorder rec(*m, vo, dir + "/video.mp4", dir);
+      workflows::RunRecorder rec(*m, vo, dir + "/video.mp4", dir);
       r = twin::ExecuteTrajectory(*m, *d, idx, plan.plan, twin::ExecutorOptions{},
                                   [&rec](const mjData& dd) { rec.AddFrame(dd); }, 1.0 / vo.fps);
       rec.Finish();

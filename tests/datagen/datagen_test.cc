@@ -11,10 +11,10 @@
 #include <nlohmann/json.hpp>
 
 #include "../app/run_twinpick.h"
-#include "app/datagen.h"
+#include "workflows/datagen/datagen.h"
 #include "planner/grasp/grasp_dataset.h"
 
-namespace twinpick::app {
+namespace twinpick::workflows {
 namespace {
 
 namespace fs = std::filesystem;
@@ -137,4 +137,4 @@ TEST(DatagenFlags, BadFlagsExitTwoNamingTheFlag) {
 }
 
 }  // namespace
-}  // namespace twinpick::app
+}  // namespace twinpick::workflows

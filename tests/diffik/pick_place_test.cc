@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/diffik/diffik_fixture.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::diffik {
 namespace {
@@ -165,13 +165,13 @@ TEST(PickPlace, BadSpecThrowsInputError) {
   const auto& cell = Cell();
   PickPlaceSpec spec = TypicalSpec(PlaceMode::kSinglePose);
   spec.approach_back_m = -0.1;
-  EXPECT_THROW(SolvePickPlace(*cell.kin, nullptr, spec, testing::ReadyQ(), DiffIkOptions{}), twin::InputError);
+  EXPECT_THROW(SolvePickPlace(*cell.kin, nullptr, spec, testing::ReadyQ(), DiffIkOptions{}), twinpick::InputError);
   spec = TypicalSpec(PlaceMode::kRegion);
   spec.region_half_extent_m = Eigen::Vector2d(-0.01, 0.02);
-  EXPECT_THROW(SolvePickPlace(*cell.kin, nullptr, spec, testing::ReadyQ(), DiffIkOptions{}), twin::InputError);
+  EXPECT_THROW(SolvePickPlace(*cell.kin, nullptr, spec, testing::ReadyQ(), DiffIkOptions{}), twinpick::InputError);
   spec = TypicalSpec(PlaceMode::kSinglePose);
   spec.X_WO_place.linear() *= 2.0;
-  EXPECT_THROW(SolvePickPlace(*cell.kin, nullptr, spec, testing::ReadyQ(), DiffIkOptions{}), twin::InputError);
+  EXPECT_THROW(SolvePickPlace(*cell.kin, nullptr, spec, testing::ReadyQ(), DiffIkOptions{}), twinpick::InputError);
 }
 
 TEST(PickPlace, IterationLimitIsAResult) {

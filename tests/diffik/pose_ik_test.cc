@@ -4,7 +4,7 @@
 
 #include "planner/diffik/diffik.h"
 #include "tests/diffik/diffik_fixture.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::diffik {
 namespace {
@@ -111,8 +111,8 @@ TEST(SolveStep, InvalidOptionsThrowInputError) {
   DiffIkOptions o;
   o.damping = -1.0;
   qp::DenseQpSolver solver;
-  EXPECT_THROW(SolveStep(kin, nullptr, testing::ReadyQ(), FrameTask{}, testing::ReadyQ(), o, solver), twin::InputError);
-  EXPECT_THROW(SolvePoseIk(kin, nullptr, testing::ReadyQ(), Eigen::Isometry3d::Identity(), o), twin::InputError);
+  EXPECT_THROW(SolveStep(kin, nullptr, testing::ReadyQ(), FrameTask{}, testing::ReadyQ(), o, solver), twinpick::InputError);
+  EXPECT_THROW(SolvePoseIk(kin, nullptr, testing::ReadyQ(), Eigen::Isometry3d::Identity(), o), twinpick::InputError);
 }
 
 }  // namespace

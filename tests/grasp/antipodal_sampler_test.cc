@@ -8,7 +8,7 @@
 #include "grasp_test_meshes.h"
 #include "planner/grasp/antipodal_sampler.h"
 #include "planner/grasp/gripper_boxes.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::grasp {
 namespace {
@@ -253,18 +253,18 @@ TEST(AntipodalSampler, BadInputThrows) {
   const Eigen::Vector3d com(0, 0, 0.06);
   AntipodalOptions o;
   o.num_surface_samples = 0;
-  EXPECT_THROW(SampleAntipodalGrasps(mesh, com, {}, o), twin::InputError);
+  EXPECT_THROW(SampleAntipodalGrasps(mesh, com, {}, o), twinpick::InputError);
   o = {};
   o.friction_coefficient = -1.0;
-  EXPECT_THROW(SampleAntipodalGrasps(mesh, com, {}, o), twin::InputError);
+  EXPECT_THROW(SampleAntipodalGrasps(mesh, com, {}, o), twinpick::InputError);
   GripperGeometry g;
   g.max_width_m = 0.001;  // below min_width
-  EXPECT_THROW(SampleAntipodalGrasps(mesh, com, g, {}), twin::InputError);
+  EXPECT_THROW(SampleAntipodalGrasps(mesh, com, g, {}), twinpick::InputError);
   MeshW broken = mesh;
   broken.faces[3][1] = static_cast<int>(broken.vertices_W.size());
-  EXPECT_THROW(SampleAntipodalGrasps(broken, com, {}, {}), twin::InputError);
-  EXPECT_THROW(SampleAntipodalGrasps(MeshW{}, com, {}, {}), twin::InputError);
-  EXPECT_THROW(SampleAntipodalGrasps(mesh, Eigen::Vector3d(NAN, 0, 0), {}, {}), twin::InputError);
+  EXPECT_THROW(SampleAntipodalGrasps(broken, com, {}, {}), twinpick::InputError);
+  EXPECT_THROW(SampleAntipodalGrasps(MeshW{}, com, {}, {}), twinpick::InputError);
+  EXPECT_THROW(SampleAntipodalGrasps(mesh, Eigen::Vector3d(NAN, 0, 0), {}, {}), twinpick::InputError);
   std::string why;
   o = {};
   o.approach_angles = 0;

@@ -7,7 +7,7 @@
 #include "grasp_test_meshes.h"
 #include "planner/grasp/body_mesh.h"
 #include "twin/cell_model.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::grasp {
 namespace {
@@ -80,9 +80,9 @@ TEST(BodyMesh, BodiesWithoutMeshOrOutOfRangeThrow) {
   const twin::ModelPtr m = twin::LoadMjcfString(ModelXml(testing::Cylinder(0.03, 0.12), "0 0 0", "1 0 0 0"));
   twin::DataPtr d = twin::MakeData(*m);
   mj_forward(m.get(), d.get());
-  EXPECT_THROW(BodyMeshW(*m, *d, mj_name2id(m.get(), mjOBJ_BODY, "plain")), twin::InputError);
-  EXPECT_THROW(BodyMeshW(*m, *d, m->nbody), twin::InputError);
-  EXPECT_THROW(BodyComW(*m, *d, -1), twin::InputError);
+  EXPECT_THROW(BodyMeshW(*m, *d, mj_name2id(m.get(), mjOBJ_BODY, "plain")), twinpick::InputError);
+  EXPECT_THROW(BodyMeshW(*m, *d, m->nbody), twinpick::InputError);
+  EXPECT_THROW(BodyComW(*m, *d, -1), twinpick::InputError);
 }
 
 }  // namespace

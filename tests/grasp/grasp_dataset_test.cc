@@ -11,7 +11,7 @@
 
 #include <gtest/gtest.h>
 
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::grasp {
 namespace {
@@ -86,7 +86,7 @@ void ExpectRejected(const std::string& path, const std::string& field) {
   try {
     ReadGraspSample(path);
     FAIL() << "corrupted file accepted, expected an error about " << field;
-  } catch (const twin::InputError& e) {
+  } catch (const twinpick::InputError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find(path), std::string::npos) << what;
     EXPECT_NE(what.find(field), std::string::npos) << what;
@@ -158,14 +158,14 @@ TEST_F(GraspDatasetTest, WriterRejectsBadSampleAndLeavesNoFile) {
   GraspSample s = MakeSample(4);
   s.scene.values.pop_back();
   const std::string path = Path("bad.tpgs");
-  EXPECT_THROW(WriteGraspSample(s, path), twin::InputError);
+  EXPECT_THROW(WriteGraspSample(s, path), twinpick::InputError);
   EXPECT_FALSE(fs::exists(path));
   s = MakeSample(4);
   s.grasps[1].grs_N = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THROW(WriteGraspSample(s, path), twin::InputError);
+  EXPECT_THROW(WriteGraspSample(s, path), twinpick::InputError);
   EXPECT_FALSE(fs::exists(path));
   // A missing folder: InputError, nothing written.
-  EXPECT_THROW(WriteGraspSample(MakeSample(4), Path("nope/x.tpgs")), twin::InputError);
+  EXPECT_THROW(WriteGraspSample(MakeSample(4), Path("nope/x.tpgs")), twinpick::InputError);
 }
 
 TEST_F(GraspDatasetTest, MissingFileRejected) { ExpectRejected(Path("missing.tpgs"), "cannot open"); }
@@ -232,7 +232,7 @@ TEST_F(GraspDatasetTest, ListSortedAndSkipsTemporaries) {
   ASSERT_EQ(files.size(), 2u);
   EXPECT_EQ(fs::path(files[0]).filename(), "scene_10.tpgs");
   EXPECT_EQ(fs::path(files[1]).filename(), "scene_2.tpgs");
-  EXPECT_THROW(ListGraspSamples(Path("missing")), twin::InputError);
+  EXPECT_THROW(ListGraspSamples(Path("missing")), twinpick::InputError);
 }
 
 }  // namespace

@@ -9,7 +9,7 @@
 #include "planner/grasp/object_grasp_labels.h"
 #include "planner/grasp/scene_grasp_labels.h"
 #include "twin/data_paths.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 #include "twin/object_catalog.h"
 
 namespace twinpick::planner::grasp {
@@ -111,9 +111,9 @@ TEST(ObjectGraspLabels, LoadRejectsBadFiles) {
   SaveObjectGraspLabels(labels, path);
   EXPECT_EQ(LoadObjectGraspLabels(path).grasps.size(), 1u);
   std::ofstream(path) << "{\"schema\": \"twinpick.object_grasp_labels\", \"version\": 2}";
-  EXPECT_THROW(LoadObjectGraspLabels(path), twin::InputError);
+  EXPECT_THROW(LoadObjectGraspLabels(path), twinpick::InputError);
   std::ofstream(path) << "not json";
-  EXPECT_THROW(LoadObjectGraspLabels(path), twin::InputError);
+  EXPECT_THROW(LoadObjectGraspLabels(path), twinpick::InputError);
   fs::remove_all(dir);
 }
 

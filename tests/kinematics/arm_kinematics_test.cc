@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/kinematics/kin_test_support.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::kinematics {
 namespace {
@@ -169,8 +169,8 @@ TEST_F(ArmKinematicsTest, PointAndFrameJacobiansMatchFiniteDifferences) {
   }
   ArmKinematics::Frames f;
   kin_->ComputeFrames(testing::ReadyConfiguration(), &f);
-  EXPECT_THROW(kin_->PointJacobian(f, 8, Eigen::Vector3d::Zero()), twin::InputError);
-  EXPECT_THROW(kin_->FrameJacobian(f, -1, Eigen::Vector3d::Zero()), twin::InputError);
+  EXPECT_THROW(kin_->PointJacobian(f, 8, Eigen::Vector3d::Zero()), twinpick::InputError);
+  EXPECT_THROW(kin_->FrameJacobian(f, -1, Eigen::Vector3d::Zero()), twinpick::InputError);
 }
 
 TEST_F(ArmKinematicsTest, ReadyPoseFlangeIsFrankasReference) {

@@ -14,7 +14,7 @@
 
 #include "tests/kinematics/kin_test_support.h"
 #include "tests/twin/cell_fixture.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::kinematics {
 namespace {
@@ -83,7 +83,7 @@ TEST_F(CollisionModelTest, EnvironmentIsTheStaticCollisionGeoms) {
   std::set<std::string> names;
   for (int s = 0; s < cm_->num_shapes(); ++s) names.insert(cm_->shape_name(s));
   EXPECT_EQ(names, (std::set<std::string>{"floor", "table_top", "rack_top", "rack_leg", "obstacle_0_geom"}));
-  EXPECT_THROW(cm_->shape_name(cm_->num_shapes()), twin::InputError);
+  EXPECT_THROW(cm_->shape_name(cm_->num_shapes()), twinpick::InputError);
 }
 
 TEST_F(CollisionModelTest, ClosePairsMatchMujocoAndMissNothing) {
@@ -238,7 +238,7 @@ TEST_F(CollisionModelTest, VoxelDownsampleAveragesEachOccupiedVoxel) {
   size_t k = 0;
   for (const auto& [key, sum] : cells) ASSERT_LT((out[k++] - sum.first / sum.second).norm(), 1e-12);
   EXPECT_EQ(VoxelDownsample(raw, 0.0).size(), raw.size());
-  EXPECT_THROW(VoxelDownsample(raw, -0.01), twin::InputError);
+  EXPECT_THROW(VoxelDownsample(raw, -0.01), twinpick::InputError);
 }
 
 TEST_F(CollisionModelTest, ConvexHullOfABoxMatchesTheBoxIncludingPenetration) {
@@ -277,7 +277,7 @@ TEST_F(CollisionModelTest, ConvexHullOfABoxMatchesTheBoxIncludingPenetration) {
   EXPECT_GT(separated, 20);
   EXPECT_GT(penetrating, 3);
   EXPECT_THROW(cm_->AddConvexHull({Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY()}, "flat"),
-               twin::InputError);
+               twinpick::InputError);
 }
 
 TEST_F(CollisionModelTest, SelfCollisionReadyPoseFreeFoldedPoseReported) {
@@ -337,8 +337,8 @@ TEST_F(CollisionModelTest, SetIgnoredHidesAShapeFromTheChosenLinksOnly) {
   EXPECT_EQ(count(f, false), n_other);
   cm_->SetIgnored(table, {7}, false);
   EXPECT_EQ(count(f, true), n7);
-  EXPECT_THROW(cm_->SetIgnored(table, {8}, true), twin::InputError);
-  EXPECT_THROW(cm_->SetIgnored(-1, {7}, true), twin::InputError);
+  EXPECT_THROW(cm_->SetIgnored(table, {8}, true), twinpick::InputError);
+  EXPECT_THROW(cm_->SetIgnored(-1, {7}, true), twinpick::InputError);
   // The fixed base never appears: its contact with the table is by construction.
   for (const ProximityPair& p : cm_->ClosePairs(f, 1.0)) EXPECT_NE(kin_->proxies()[p.proxy].link, 0);
 }

@@ -14,7 +14,7 @@
 #include "planner/learning/grasp_networks.h"
 #include "planner/learning/network_checks.h"
 #include "planner/learning/weights_file.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::learning {
 namespace {
@@ -64,10 +64,10 @@ TEST(GraspNetworks, DetectRejectsMismatchedGrids) {
   const auto nets = GraspNetworks::CreateUntrained(3);
   TsdfGrid scene = BlobGrid(false), target = BlobGrid(true);
   target.origin_W_m.x() += 0.01;
-  EXPECT_THROW(nets->Detect(scene, target), twin::InputError);
+  EXPECT_THROW(nets->Detect(scene, target), twinpick::InputError);
   target = BlobGrid(true);
   target.values.resize(100);
-  EXPECT_THROW(nets->Detect(scene, target), twin::InputError);
+  EXPECT_THROW(nets->Detect(scene, target), twinpick::InputError);
 }
 
 TEST(GraspNetworks, UntrainedIsDeterministicFromSeed) {
@@ -110,9 +110,9 @@ TEST(GraspNetworks, DenoisingTwistIsStepFractionOfDisplacementPlusNoise) {
   std::mt19937_64 rng1(1);
   const auto V1 = nets->DenoisingTwists(v, X, 1, 0), V1n = nets->DenoisingTwists(v, X, 1, 0, &rng1);
   EXPECT_EQ(V1[0], V1n[0]);
-  EXPECT_THROW(nets->DenoisingTwists(v, X, 0, 0), twin::InputError);
-  EXPECT_THROW(nets->DenoisingTwists(v, X, 101, 0), twin::InputError);
-  EXPECT_THROW(nets->DenoisingTwists(v, X, 5, 3), twin::InputError);
+  EXPECT_THROW(nets->DenoisingTwists(v, X, 0, 0), twinpick::InputError);
+  EXPECT_THROW(nets->DenoisingTwists(v, X, 101, 0), twinpick::InputError);
+  EXPECT_THROW(nets->DenoisingTwists(v, X, 5, 3), twinpick::InputError);
 }
 
 TEST(GraspNetworks, PoseDenoiserGivesTheBatchTwistsForEveryStepAndBin) {
@@ -133,9 +133,9 @@ TEST(GraspNetworks, PoseDenoiserGivesTheBatchTwistsForEveryStepAndBin) {
       EXPECT_LT((denoiser->Twist(X[1], k, &b) - Vn[0]).norm(), 1e-5 * (1.0 + Vn[0].norm()));
     }
   }
-  EXPECT_THROW(nets->MakeDenoiser(v, 3), twin::InputError);
-  EXPECT_THROW(nets->MakeDenoiser(v, 0)->Twist(X[0], 0), twin::InputError);
-  EXPECT_THROW(nets->MakeDenoiser(v, 0)->Twist(X[0], 101), twin::InputError);
+  EXPECT_THROW(nets->MakeDenoiser(v, 3), twinpick::InputError);
+  EXPECT_THROW(nets->MakeDenoiser(v, 0)->Twist(X[0], 0), twinpick::InputError);
+  EXPECT_THROW(nets->MakeDenoiser(v, 0)->Twist(X[0], 101), twinpick::InputError);
 }
 
 TEST(GraspNetworks, OpenBlasWorkersFollowTheNetworkThreads) {
@@ -212,7 +212,7 @@ void ExpectLoadError(const std::string& path, const std::string& field) {
   try {
     GraspNetworks::Load(path);
     FAIL() << "Load accepted " << path;
-  } catch (const twin::InputError& e) {
+  } catch (const twinpick::InputError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find(path), std::string::npos) << what;
     EXPECT_NE(what.find(field), std::string::npos) << what;
@@ -257,7 +257,7 @@ TEST(PoseCritic, UntrainedWeightsHoldNoCriticAndSayWhy) {
   try {
     nets->PoseValidness(v, SomePoses(v, 2, 1));
     FAIL() << "PoseValidness ran without a critic";
-  } catch (const twin::InputError& e) {
+  } catch (const twinpick::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("pose_critic"), std::string::npos) << e.what();
   }
 }

@@ -13,7 +13,7 @@
 #include "planner/learning/trainer.h"
 #include "planner/learning/training_data.h"
 #include "planner/learning/validation.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::learning {
 namespace {
@@ -163,7 +163,7 @@ TEST(Training, StoppedRunCheckpointsAndResumes) {
   TrainOptions wrong = opt;
   wrong.resume = true;
   wrong.joint = true;
-  EXPECT_THROW(Train(data.scenes, wrong, log), twin::InputError);
+  EXPECT_THROW(Train(data.scenes, wrong, log), twinpick::InputError);
   opt.resume = true;
   const TrainResult second = Train(data.scenes, opt, log);
   ASSERT_EQ(second.status, TrainStatus::kFinished) << log.str();
@@ -178,10 +178,10 @@ TEST(Training, OptionsOutOfRangeAreInputErrors) {
   TrainOptions opt;
   opt.out_path = "x.pt";
   opt.val_fraction = 0.0;
-  EXPECT_THROW(opt.Validate(), twin::InputError);
+  EXPECT_THROW(opt.Validate(), twinpick::InputError);
   opt.val_fraction = 0.1;
   opt.epochs = 0;
-  EXPECT_THROW(opt.Validate(), twin::InputError);
+  EXPECT_THROW(opt.Validate(), twinpick::InputError);
 }
 
 }  // namespace

@@ -6,7 +6,7 @@
 #include <sstream>
 #include <vector>
 
-#include "twin/input_error.h"
+#include "common/input_error.h"
 #include "twin/trajectory_log_io.h"
 
 namespace twinpick::twin {

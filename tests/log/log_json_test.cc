@@ -10,7 +10,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "twin/input_error.h"
+#include "common/input_error.h"
 #include "twin/trajectory_log_io.h"
 
 namespace twinpick::twin {

@@ -7,7 +7,7 @@
 #include <limits>
 
 #include "twin/data_paths.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::twin {
 namespace {

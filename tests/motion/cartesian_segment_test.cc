@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "tests/motion/motion_fixture.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::motion {
 namespace {
@@ -98,7 +98,7 @@ TEST(CartesianSegment, RejectsBadOptions) {
   const auto& c = PlainCell();
   CartesianOptions o;
   o.max_spacing_m = 0.0;
-  EXPECT_THROW(TrackStraightSegment(*c.kin, nullptr, ReadyQ(), c.kin->TcpPose(ReadyQ()), o), twin::InputError);
+  EXPECT_THROW(TrackStraightSegment(*c.kin, nullptr, ReadyQ(), c.kin->TcpPose(ReadyQ()), o), twinpick::InputError);
 }
 
 }  // namespace

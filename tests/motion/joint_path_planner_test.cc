@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/motion/motion_fixture.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::motion {
 namespace {
@@ -112,7 +112,7 @@ TEST(JointPathPlanner, RejectsBadOptions) {
   const auto& c = WallCell();
   PrmOptions o;
   o.edge_resolution_rad = 0.0;
-  EXPECT_THROW(PlanJointPath(*c.kin, *c.collision, Side(0.6), Side(0.9), o), twin::InputError);
+  EXPECT_THROW(PlanJointPath(*c.kin, *c.collision, Side(0.6), Side(0.9), o), twinpick::InputError);
 }
 
 }  // namespace

@@ -9,7 +9,7 @@
 #include "tests/motion/motion_fixture.h"
 #include "tests/twin/cell_fixture.h"
 #include "twin/executor.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 #include "twin/judge.h"
 
 namespace twinpick::planner::motion {
@@ -147,7 +147,7 @@ TEST(PickPlaceMotion, FailureNamesTheStage) {
   // Unsolved configurations are bad input.
   diffik::PickPlaceConfigurations unsolved = configs;
   unsolved.ok = false;
-  EXPECT_THROW(BuildPickPlaceMotion(*p.cell.kin, *p.cell.collision, unsolved, ReadyQ(), ReadyQ(), options), twin::InputError);
+  EXPECT_THROW(BuildPickPlaceMotion(*p.cell.kin, *p.cell.collision, unsolved, ReadyQ(), ReadyQ(), options), twinpick::InputError);
 }
 
 }  // namespace

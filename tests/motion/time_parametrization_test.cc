@@ -8,12 +8,12 @@
 #include <vector>
 
 #include "planner/motion/pick_place_motion.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::motion {
 namespace {
 
-Vector7d Q(const twin::TrajectoryPoint& p) { return Eigen::Map<const Vector7d>(p.q_rad.data()); }
+Vector7d Q(const twinpick::TrajectoryPoint& p) { return Eigen::Map<const Vector7d>(p.q_rad.data()); }
 
 // Largest ratio of finite-difference joint velocity / acceleration to its limit over the knots
 // from index `from` (rest assumed before the first and after the last knot).
@@ -22,7 +22,7 @@ struct KnotStats {
   double first_speed = 0.0, last_speed = 0.0;  // FD speed [rad/s] of the first and last interval
   bool times_increase = true;
 };
-KnotStats Stats(const twin::JointTrajectory& traj, const TimingOptions& timing, size_t from = 0) {
+KnotStats Stats(const twinpick::JointTrajectory& traj, const TimingOptions& timing, size_t from = 0) {
   KnotStats s;
   std::vector<Vector7d> v;
   for (size_t k = from; k + 1 < traj.size(); ++k) {
@@ -44,7 +44,7 @@ KnotStats Stats(const twin::JointTrajectory& traj, const TimingOptions& timing, 
 }
 
 // Distance from q to the polyline through the knots.
-double DistanceToKnots(const twin::JointTrajectory& traj, const Vector7d& q) {
+double DistanceToKnots(const twinpick::JointTrajectory& traj, const Vector7d& q) {
   double best = 1e9;
   for (size_t k = 0; k + 1 < traj.size(); ++k) {
     const Vector7d a = Q(traj[k]), b = Q(traj[k + 1]);
@@ -55,7 +55,7 @@ double DistanceToKnots(const twin::JointTrajectory& traj, const Vector7d& q) {
   return best;
 }
 
-void ExpectWithinLimits(const twin::JointTrajectory& traj, const TimingOptions& timing, const std::vector<Vector7d>& path) {
+void ExpectWithinLimits(const twinpick::JointTrajectory& traj, const TimingOptions& timing, const std::vector<Vector7d>& path) {
   const KnotStats s = Stats(traj, timing);
   EXPECT_TRUE(s.times_increase);
   EXPECT_LE(s.max_v_ratio, 1.0 + 1e-6);
@@ -103,7 +103,7 @@ TEST(TimeParametrization, DefaultsAreHalfThePandaVelocityLimitsAndTwoRadPerS2) {
 TEST(TimeParametrization, DenseSmoothPathStaysWithinLimitsAndDoesNotStopAtWaypoints) {
   const TimingOptions timing;
   const auto path = DenseArc(200, 0.005);
-  twin::JointTrajectory traj;
+  twinpick::JointTrajectory traj;
   AppendTimedPath(path, 0.0, timing, &traj);
   ASSERT_GT(traj.size(), 10u);
   ExpectWithinLimits(traj, timing, path);
@@ -124,7 +124,7 @@ TEST(TimeParametrization, SharpCornerIsPassedNearlyAtRest) {
   end[0] += 1.0;
   end[3] += 0.8;
   const std::vector<Vector7d> path = {Ready(), corner, end};
-  twin::JointTrajectory traj;
+  twinpick::JointTrajectory traj;
   AppendTimedPath(path, 1.0, timing, &traj);
   ExpectWithinLimits(traj, timing, path);
   // The knot nearest the corner moves slowly.
@@ -142,7 +142,7 @@ TEST(TimeParametrization, SingleJointMoveTakesTheTrapezoidTime) {
   const TimingOptions timing;
   Vector7d goal = Ready();
   goal[0] += 2.0;
-  twin::JointTrajectory traj;
+  twinpick::JointTrajectory traj;
   AppendTimedPath({Ready(), goal}, 0.0, timing, &traj);
   ExpectWithinLimits(traj, timing, {Ready(), goal});
   // Cruise at v_max with the tangential acceleration share (70 % of a_max): v/a + L/v.
@@ -166,7 +166,7 @@ TEST(TimeParametrization, RandomPolylinesStayWithinLimits) {
       for (int j = 0; j < 7; ++j) step[j] = u(rng) * (trial % 3 == 0 ? 0.02 : 1.0);
       path.push_back(path.back() + step);
     }
-    twin::JointTrajectory traj;
+    twinpick::JointTrajectory traj;
     AppendTimedPath(path, 0.0, timing, &traj);
     SCOPED_TRACE("trial " + std::to_string(trial));
     ExpectWithinLimits(traj, timing, path);
@@ -177,7 +177,7 @@ TEST(TimeParametrization, AppendsAfterTheLastKnotAndChecksContinuity) {
   const TimingOptions timing;
   Vector7d mid = Ready();
   mid[1] += 0.3;
-  twin::JointTrajectory traj;
+  twinpick::JointTrajectory traj;
   AppendTimedPath({Ready(), mid}, 0.0, timing, &traj);
   const size_t first_part = traj.size();
   const double t_first = traj.back().t_s;
@@ -188,7 +188,7 @@ TEST(TimeParametrization, AppendsAfterTheLastKnotAndChecksContinuity) {
   EXPECT_EQ(traj[first_part - 1].gripper, 0.0);
   ExpectWithinLimits(traj, timing, {Ready(), mid, Ready()});
   // A path that does not start at the last knot is refused.
-  EXPECT_THROW(AppendTimedPath({mid, Ready()}, 0.0, timing, &traj), twin::InputError);
+  EXPECT_THROW(AppendTimedPath({mid, Ready()}, 0.0, timing, &traj), twinpick::InputError);
   // A path of one configuration adds nothing to a non-empty trajectory.
   const size_t before = traj.size();
   AppendTimedPath({Ready()}, 0.0, timing, &traj);
@@ -199,7 +199,7 @@ TEST(TimeParametrization, DwellHoldsTheConfigurationWithTheNewCommand) {
   const TimingOptions timing;
   Vector7d goal = Ready();
   goal[5] -= 0.4;
-  twin::JointTrajectory traj;
+  twinpick::JointTrajectory traj;
   AppendTimedPath({Ready(), goal}, 0.0, timing, &traj);
   const size_t n = traj.size();
   const double t_end = traj.back().t_s;
@@ -212,17 +212,17 @@ TEST(TimeParametrization, DwellHoldsTheConfigurationWithTheNewCommand) {
     EXPECT_EQ(traj[k].gripper, 1.0);
     for (int j = 0; j < 7; ++j) EXPECT_EQ(traj[k].q_rad[j], goal[j]);
   }
-  twin::JointTrajectory empty;
-  EXPECT_THROW(AppendDwell(1.0, 1.0, &empty), twin::InputError);
-  EXPECT_THROW(AppendDwell(-1.0, 1.0, &traj), twin::InputError);
+  twinpick::JointTrajectory empty;
+  EXPECT_THROW(AppendDwell(1.0, 1.0, &empty), twinpick::InputError);
+  EXPECT_THROW(AppendDwell(-1.0, 1.0, &traj), twinpick::InputError);
 }
 
 TEST(TimeParametrization, RejectsBadOptions) {
   TimingOptions timing;
   timing.v_max_rad_s[2] = 0.0;
-  twin::JointTrajectory traj;
-  EXPECT_THROW(AppendTimedPath({Ready(), Ready()}, 0.0, timing, &traj), twin::InputError);
-  EXPECT_THROW(AppendTimedPath({}, 0.0, TimingOptions{}, &traj), twin::InputError);
+  twinpick::JointTrajectory traj;
+  EXPECT_THROW(AppendTimedPath({Ready(), Ready()}, 0.0, timing, &traj), twinpick::InputError);
+  EXPECT_THROW(AppendTimedPath({}, 0.0, TimingOptions{}, &traj), twinpick::InputError);
 }
 
 }  // namespace

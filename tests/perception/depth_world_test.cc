@@ -10,7 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/perception/synthetic_scene.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::perception {
 namespace {
@@ -112,16 +112,16 @@ TEST(DepthWorld, BadInputIsAnInputErrorNamingTheField) {
   try {
     BuildDepthWorld({no_mask}, 1, 0.0, Options());
     FAIL() << "no error";
-  } catch (const twin::InputError& e) {
+  } catch (const twinpick::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("frames[0].mask"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(BuildDepthWorld({}, 1, 0.0, Options()), twin::InputError);
+  EXPECT_THROW(BuildDepthWorld({}, 1, 0.0, Options()), twinpick::InputError);
   DepthWorldOptions bad = Options();
   bad.voxel_m = 0.0;
-  EXPECT_THROW(BuildDepthWorld({img}, 1, 0.0, bad), twin::InputError);
+  EXPECT_THROW(BuildDepthWorld({img}, 1, 0.0, bad), twinpick::InputError);
   DepthImage nan = img;
   nan.depth_m[3] = std::numeric_limits<float>::quiet_NaN();
-  EXPECT_THROW(BuildDepthWorld({nan}, 1, 0.0, Options()), twin::InputError);
+  EXPECT_THROW(BuildDepthWorld({nan}, 1, 0.0, Options()), twinpick::InputError);
   // Nothing seen of the target: no perceived object (a status, not an exception).
   EXPECT_FALSE(PerceiveObject(BuildDepthWorld({img}, 1, 0.0, Options())).ok);
 }

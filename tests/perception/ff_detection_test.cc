@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "planner/grasp/ff_detection.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::grasp {
 namespace {
@@ -169,40 +169,40 @@ TEST(FfDetection, CapAndDegenerateHeads) {
 TEST(FfDetection, BadInputThrowsInputError) {
   learning::DetectorVolumes v = EmptyVolumes();
   v.validness.pop_back();
-  EXPECT_THROW(DetectFfGrasps(v), twin::InputError);
+  EXPECT_THROW(DetectFfGrasps(v), twinpick::InputError);
   v = EmptyVolumes();
   v.quat_wxyz.resize(kSide * kSide * kSide);  // 1 per voxel instead of 4
-  EXPECT_THROW(DetectFfGrasps(v), twin::InputError);
+  EXPECT_THROW(DetectFfGrasps(v), twinpick::InputError);
   v = EmptyVolumes();
   v.width_m.clear();
-  EXPECT_THROW(DetectFfGrasps(v), twin::InputError);
+  EXPECT_THROW(DetectFfGrasps(v), twinpick::InputError);
   v = EmptyVolumes();
   v.grs_N.resize(10);
-  EXPECT_THROW(DetectFfGrasps(v), twin::InputError);
+  EXPECT_THROW(DetectFfGrasps(v), twinpick::InputError);
   v = EmptyVolumes();
   v.side = 39;
   try {
     DetectFfGrasps(v);
     FAIL() << "no throw";
-  } catch (const twin::InputError& e) {
+  } catch (const twinpick::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("ff detection options"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("validness"), std::string::npos) << e.what();
   }
   v = EmptyVolumes();
   FfDetectionOptions o;
   o.quality_threshold = 1.5;
-  EXPECT_THROW(DetectFfGrasps(v, o), twin::InputError);
+  EXPECT_THROW(DetectFfGrasps(v, o), twinpick::InputError);
   o = {};
   o.blur_sigma_voxels = -1.0;
-  EXPECT_THROW(DetectFfGrasps(v, o), twin::InputError);
+  EXPECT_THROW(DetectFfGrasps(v, o), twinpick::InputError);
   o = {};
   o.nms_radius_voxels = -1;
-  EXPECT_THROW(DetectFfGrasps(v, o), twin::InputError);
+  EXPECT_THROW(DetectFfGrasps(v, o), twinpick::InputError);
   o = {};
   o.max_grasps = 0;
   std::string why;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_THROW(DetectFfGrasps(v, o), twin::InputError);
+  EXPECT_THROW(DetectFfGrasps(v, o), twinpick::InputError);
 }
 
 }  // namespace

@@ -7,7 +7,7 @@
 
 #include "planner/perception/tsdf.h"
 #include "tests/perception/synthetic_scene.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::perception {
 namespace {
@@ -83,55 +83,55 @@ TEST(TsdfGrid, BadInputThrowsInputError) {
   EXPECT_NO_THROW(IntegrateDepth(FlatImage(), origin));
   DepthImage image = FlatImage();
   image.depth_m.pop_back();
-  EXPECT_THROW(IntegrateDepth(image, origin), twin::InputError);
+  EXPECT_THROW(IntegrateDepth(image, origin), twinpick::InputError);
   image = FlatImage();
   image.mask.resize(10);
-  EXPECT_THROW(IntegrateDepth(image, origin), twin::InputError);
+  EXPECT_THROW(IntegrateDepth(image, origin), twinpick::InputError);
   image = FlatImage();
   image.fx_px = 0.0;
-  EXPECT_THROW(IntegrateDepth(image, origin), twin::InputError);
+  EXPECT_THROW(IntegrateDepth(image, origin), twinpick::InputError);
   image = FlatImage();
   image.depth_m[5] = -0.1f;
-  EXPECT_THROW(IntegrateDepth(image, origin), twin::InputError);
+  EXPECT_THROW(IntegrateDepth(image, origin), twinpick::InputError);
   image = FlatImage();
   image.depth_m[7] = NAN;
   EXPECT_FALSE(image.IsValid(&why));
-  EXPECT_THROW(IntegrateDepth(image, origin), twin::InputError);
+  EXPECT_THROW(IntegrateDepth(image, origin), twinpick::InputError);
   image = FlatImage();
   image.depth_m[7] = INFINITY;
-  EXPECT_THROW(IntegrateDepth(image, origin), twin::InputError);
+  EXPECT_THROW(IntegrateDepth(image, origin), twinpick::InputError);
   image = FlatImage();
   image.width_px = 0;
-  EXPECT_THROW(IntegrateDepth(image, origin), twin::InputError);
+  EXPECT_THROW(IntegrateDepth(image, origin), twinpick::InputError);
   image = FlatImage();
   image.X_WC.linear() *= 2.0;
-  EXPECT_THROW(IntegrateDepth(image, origin), twin::InputError);
+  EXPECT_THROW(IntegrateDepth(image, origin), twinpick::InputError);
   // Masked mode needs a mask.
   image = FlatImage();
   image.mask.clear();
   EXPECT_NO_THROW(IntegrateDepth(image, origin));
-  EXPECT_THROW(IntegrateDepth(image, origin, {}, 1), twin::InputError);
-  EXPECT_THROW(BuildPerceptionInput(image, 0, {0.55, 0.10, 0.0}), twin::InputError);
-  EXPECT_THROW(BuildPerceptionInput(FlatImage(), -1, {0.55, 0.10, 0.0}), twin::InputError);
-  EXPECT_THROW(BuildPerceptionInput(FlatImage(), 0, {NAN, 0.10, 0.0}), twin::InputError);
+  EXPECT_THROW(IntegrateDepth(image, origin, {}, 1), twinpick::InputError);
+  EXPECT_THROW(BuildPerceptionInput(image, 0, {0.55, 0.10, 0.0}), twinpick::InputError);
+  EXPECT_THROW(BuildPerceptionInput(FlatImage(), -1, {0.55, 0.10, 0.0}), twinpick::InputError);
+  EXPECT_THROW(BuildPerceptionInput(FlatImage(), 0, {NAN, 0.10, 0.0}), twinpick::InputError);
   // Options.
   TsdfOptions options;
   options.side = 1;
-  EXPECT_THROW(IntegrateDepth(FlatImage(), origin, options), twin::InputError);
+  EXPECT_THROW(IntegrateDepth(FlatImage(), origin, options), twinpick::InputError);
   options = {};
   options.voxel_m = 0.0;
-  EXPECT_THROW(IntegrateDepth(FlatImage(), origin, options), twin::InputError);
+  EXPECT_THROW(IntegrateDepth(FlatImage(), origin, options), twinpick::InputError);
   options = {};
   options.truncation_voxels = 0;
   EXPECT_FALSE(options.IsValid(&why));
-  EXPECT_THROW(IntegrateDepth(FlatImage(), origin, options), twin::InputError);
+  EXPECT_THROW(IntegrateDepth(FlatImage(), origin, options), twinpick::InputError);
   // The message names the source and the field.
   try {
     image = FlatImage();
     image.fy_px = -1.0;
     IntegrateDepth(image, origin);
     FAIL() << "no throw";
-  } catch (const twin::InputError& e) {
+  } catch (const twinpick::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("depth image"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("focal"), std::string::npos) << e.what();
   }

@@ -11,7 +11,7 @@
 #include "known_grasp.h"
 #include "planner/learning/grasp_networks.h"
 #include "planner/pickplace/place_targets.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::pickplace {
 namespace {
@@ -209,7 +209,7 @@ TEST_F(DiffusionPlannerTest, SamePlanWhateverTheThreadCount) {
   }
   EXPECT_GT(results[0].denoising_qp_solves, 0);
   r.options.threads = -1;
-  EXPECT_THROW(DiffusionPlanner().Plan(r), twin::InputError);
+  EXPECT_THROW(DiffusionPlanner().Plan(r), twinpick::InputError);
 }
 
 }  // namespace

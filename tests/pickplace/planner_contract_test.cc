@@ -8,7 +8,7 @@
 #include "pickplace_fixture.h"
 #include "planner/learning/grasp_networks.h"
 #include "planner/pickplace/pick_place_planner.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::planner::pickplace {
 namespace {
@@ -93,7 +93,7 @@ TEST_F(PlannerContractTest, BadRequestsThrowInputError) {
       try {
         MakePickPlacePlanner(planner)->Plan(bad);
         ADD_FAILURE() << planner << ": no error for a bad " << field;
-      } catch (const twin::InputError& e) {
+      } catch (const twinpick::InputError& e) {
         EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
       }
     }
@@ -121,12 +121,12 @@ TEST_F(PlannerContractTest, BadRequestsThrowInputError) {
   expect_field(req, "target.X_WO");
   req = Request();
   req.options.batch = 0;
-  EXPECT_THROW(MakePickPlacePlanner("diffusion")->Plan(req), twin::InputError);
+  EXPECT_THROW(MakePickPlacePlanner("diffusion")->Plan(req), twinpick::InputError);
   req = Request();
   req.options.place.kind = PlaceTargetKind::kDiscretePoses;  // no poses given
-  EXPECT_THROW(MakePickPlacePlanner("diffusion")->Plan(req), twin::InputError);
-  EXPECT_THROW(MakePickPlacePlanner("nope"), twin::InputError);
-  EXPECT_THROW(ParsePlaceTargetKind("sideways"), twin::InputError);
+  EXPECT_THROW(MakePickPlacePlanner("diffusion")->Plan(req), twinpick::InputError);
+  EXPECT_THROW(MakePickPlacePlanner("nope"), twinpick::InputError);
+  EXPECT_THROW(ParsePlaceTargetKind("sideways"), twinpick::InputError);
   EXPECT_EQ(ParsePlaceTargetKind("region"), PlaceTargetKind::kRegion);
 }
 

@@ -9,7 +9,7 @@
 #include "twin/cell_model.h"
 #include "twin/cell_names.h"
 #include "twin/data_paths.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 #include "twin/render/camera_model.h"
 #include "tests/render/skip_without_egl.h"
 #include "twin/render/egl_context.h"
@@ -36,7 +36,7 @@ TEST(CellCameras, PickCameraIntrinsicsAreVgnLike) {
   EXPECT_NEAR(k.cy_px, 240.0, 0.5);
   EXPECT_EQ(k.K()(0, 0), k.fx_px);
   EXPECT_EQ(k.K()(1, 2), k.cy_px);
-  EXPECT_THROW(CameraView::Fixed(*m, "no_such_camera"), twin::InputError);
+  EXPECT_THROW(CameraView::Fixed(*m, "no_such_camera"), twinpick::InputError);
 }
 
 TEST(CellCameras, SensorFrameOfOneBoxIsConsistent) {

@@ -15,7 +15,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "twin/input_error.h"
+#include "common/input_error.h"
 #include "twin/render/depth_noise.h"
 
 namespace twinpick::render {
@@ -89,8 +89,8 @@ template <typename F>
 void ExpectInputError(F&& f, const std::string& field) {
   try {
     f();
-    ADD_FAILURE() << "no twin::InputError for " << field;
-  } catch (const twin::InputError& e) {
+    ADD_FAILURE() << "no twinpick::InputError for " << field;
+  } catch (const twinpick::InputError& e) {
     EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
   }
 }
@@ -316,7 +316,7 @@ TEST(DepthNoiseTest, MaskBoundaryMovesByAtMostTheBound) {
   EXPECT_GT(shrank, 0);
 }
 
-// Bad input throws twin::InputError naming the field, before the frame changes.
+// Bad input throws twinpick::InputError naming the field, before the frame changes.
 TEST(DepthNoiseTest, BadInputNamesTheField) {
   const DepthNoiseModel kinect = DepthNoiseByName("kinect");
   ExpectInputError([] { DepthNoiseByName("kinnect"); }, "model");

@@ -19,7 +19,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "twin/input_error.h"
+#include "common/input_error.h"
 #include "twin/render/frame_io.h"
 
 namespace twinpick::render {
@@ -113,12 +113,12 @@ class FrameIoTest : public ::testing::Test {
   std::string frames_;
 };
 
-// fn must throw twin::InputError whose message contains every one of parts.
+// fn must throw twinpick::InputError whose message contains every one of parts.
 void ExpectInputError(const std::function<void()>& fn, std::initializer_list<std::string> parts) {
   try {
     fn();
-    ADD_FAILURE() << "no twin::InputError thrown; expected one mentioning '" << *parts.begin() << "'";
-  } catch (const twin::InputError& e) {
+    ADD_FAILURE() << "no twinpick::InputError thrown; expected one mentioning '" << *parts.begin() << "'";
+  } catch (const twinpick::InputError& e) {
     const std::string what = e.what();
     for (const std::string& p : parts) EXPECT_NE(what.find(p), std::string::npos) << "'" << p << "' not in: " << what;
   } catch (const std::exception& e) {
@@ -363,7 +363,7 @@ TEST_F(FrameIoTest, BadTargetFieldsAreRejected) {
     try {
       ReadTargetSpec(frames_);
       ADD_FAILURE() << c.key << " = " << c.value.dump() << " accepted";
-    } catch (const twin::InputError& e) {
+    } catch (const twinpick::InputError& e) {
       const std::string what = e.what();
       EXPECT_NE(what.find("target.json"), std::string::npos) << what;
       EXPECT_NE(what.find(std::string("'") + c.key), std::string::npos) << what;

@@ -12,7 +12,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "twin/input_error.h"
+#include "common/input_error.h"
 #include "twin/render/video_writer.h"
 
 namespace twinpick::render {
@@ -129,11 +129,11 @@ TEST_F(VideoWriterTest, CloseWithoutFramesThrowsAndLeavesNothing) {
 }
 
 TEST_F(VideoWriterTest, BadInputIsRejected) {
-  EXPECT_THROW(VideoWriter((dir_ / "run.avi").string(), 64, 48, 10.0), twin::InputError);
-  EXPECT_THROW(VideoWriter((dir_ / "missing" / "run.mp4").string(), 64, 48, 10.0), twin::InputError);
-  EXPECT_THROW(VideoWriter((dir_ / "run.mp4").string(), 64, 48, 0.0), twin::InputError);
-  EXPECT_THROW(VideoWriter((dir_ / "run.mp4").string(), 0, 48, 10.0), twin::InputError);
-  EXPECT_THROW(VideoWriter((dir_ / "run.mp4").string(), 64, 48, 10.0, {"h264x"}), twin::InputError);
+  EXPECT_THROW(VideoWriter((dir_ / "run.avi").string(), 64, 48, 10.0), twinpick::InputError);
+  EXPECT_THROW(VideoWriter((dir_ / "missing" / "run.mp4").string(), 64, 48, 10.0), twinpick::InputError);
+  EXPECT_THROW(VideoWriter((dir_ / "run.mp4").string(), 64, 48, 0.0), twinpick::InputError);
+  EXPECT_THROW(VideoWriter((dir_ / "run.mp4").string(), 0, 48, 10.0), twinpick::InputError);
+  EXPECT_THROW(VideoWriter((dir_ / "run.mp4").string(), 64, 48, 10.0, {"h264x"}), twinpick::InputError);
   {
     VideoWriter writer((dir_ / "run.mp4").string(), 64, 48, 10.0);
     EXPECT_THROW(writer.Write(Frame(0, 32, 48)), std::invalid_argument);
@@ -152,7 +152,7 @@ TEST_F(VideoWriterTest, KeyframePngRoundTrips) {
   ASSERT_EQ(back.type(), image.type());
   EXPECT_EQ(cv::norm(back, image, cv::NORM_INF), 0.0);
   EXPECT_EQ(Entries(), std::vector<std::string>{"key.png"});
-  EXPECT_THROW(WriteKeyframePng((dir_ / "missing" / "key.png").string(), image), twin::InputError);
+  EXPECT_THROW(WriteKeyframePng((dir_ / "missing" / "key.png").string(), image), twinpick::InputError);
   EXPECT_THROW(WriteKeyframePng(path.string(), cv::Mat()), std::invalid_argument);
 }
 

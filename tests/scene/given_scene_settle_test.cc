@@ -5,7 +5,7 @@
 
 #include "scene_test_support.h"
 #include "twin/given_scene_settle.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::twin {
 namespace {

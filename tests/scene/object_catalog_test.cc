@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "scene_test_support.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 #include "twin/mesh_build.h"
 #include "twin/mesh_io.h"
 #include "twin/object_generator.h"

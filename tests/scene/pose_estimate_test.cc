@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::twin {
 namespace {

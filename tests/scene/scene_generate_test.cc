@@ -6,7 +6,7 @@
 
 #include "scene_check.h"
 #include "scene_test_support.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::twin {
 namespace {

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "scene_test_support.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::twin {
 namespace {

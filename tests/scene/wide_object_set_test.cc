@@ -10,7 +10,7 @@
 
 #include "scene_test_support.h"
 #include "twin/data_paths.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 #include "twin/mesh_build.h"
 #include "twin/mesh_io.h"
 #include "twin/object_catalog.h"

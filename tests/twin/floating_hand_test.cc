@@ -8,7 +8,7 @@
 
 #include "twin/data_paths.h"
 #include "twin/floating_hand_model.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 #include "twin/object_catalog.h"
 
 namespace twinpick::twin {

@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "twin/data_paths.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::twin {
 namespace {

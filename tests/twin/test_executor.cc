@@ -8,7 +8,7 @@
 #include "planner/scripted/tcp_ik.h"
 #include "tests/twin/cell_fixture.h"
 #include "twin/executor.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 #include "twin/judge.h"
 #include "twin/trajectory_reference.h"
 

@@ -5,7 +5,7 @@
 #include "planner/scripted/scripted_pick_place.h"
 #include "tests/twin/cell_fixture.h"
 #include "twin/executor.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 #include "twin/judge.h"
 
 namespace twinpick::twin {

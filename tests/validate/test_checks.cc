@@ -32,7 +32,7 @@ struct AllChecks {
 };
 
 // The library checks as the pipeline runs them (no physics).
-AllChecks RunChecks(const twin::JointTrajectory& plan) {
+AllChecks RunChecks(const twinpick::JointTrajectory& plan) {
   ValidateWorld& w = ValidateWorld::Get();
   AllChecks out;
   const auto limits = val::KinematicLimits::Panda(w.joint_limits.q_min_rad, w.joint_limits.q_max_rad);
@@ -92,14 +92,14 @@ void OverAccelerationNamesJoint() {
 void JerkNamesJoint() {
   // Joint 2: +7 rad/s^2 for 0.1 s then -7 for 0.1 s, knots every 0.5 ms: acceleration 7 < 7.5,
   // jerk at the switches >= 3.5 / 0.0005 = 7000 > 3750 rad/s^3.
-  twin::JointTrajectory plan;
+  twinpick::JointTrajectory plan;
   const auto q0 = Ready();
   const double dt = 0.0005, a = 7.0, t0 = 0.1, T = 0.1;
   for (int i = 0; i * dt <= t0 + 2 * T + 0.1 + 1e-12; ++i) {
     const double t = i * dt;
     const double u = std::clamp(t - t0, 0.0, 2 * T);
     const double s = u <= T ? 0.5 * a * u * u : 0.5 * a * T * T + a * T * (u - T) - 0.5 * a * (u - T) * (u - T);
-    twin::TrajectoryPoint p;
+    twinpick::TrajectoryPoint p;
     p.t_s = t;
     p.q_rad = q0;
     p.q_rad[1] += s;
@@ -178,7 +178,7 @@ void SelfCollisionNamesTheProxyPair() {
 
 void GripperClosingInMidAirIsFound() {
   // The oracle's plan with the close moved 3 s earlier (the arm still far from the object).
-  twin::JointTrajectory plan = ValidateWorld::Get().plan_a.planned;
+  twinpick::JointTrajectory plan = ValidateWorld::Get().plan_a.planned;
   size_t close = 0;
   while (plan[close].gripper < 0.5) ++close;
   const double t_early = plan[close].t_s - 3.0;
@@ -194,7 +194,7 @@ void GripperClosingInMidAirIsFound() {
 }
 
 void GripperNeverOpeningIsFound() {
-  twin::JointTrajectory plan = ValidateWorld::Get().plan_a.planned;
+  twinpick::JointTrajectory plan = ValidateWorld::Get().plan_a.planned;
   size_t close = 0;
   while (plan[close].gripper < 0.5) ++close;
   for (size_t i = close; i < plan.size(); ++i) plan[i].gripper = 1.0;
@@ -207,7 +207,7 @@ void GripperNeverOpeningIsFound() {
 }
 
 void GripperNeverClosingIsFound() {
-  twin::JointTrajectory plan = ValidateWorld::Get().plan_a.planned;
+  twinpick::JointTrajectory plan = ValidateWorld::Get().plan_a.planned;
   for (auto& p : plan) p.gripper = 0.0;
   const auto& g = RunChecks(plan).Get("gripper");
   ASSERT_FALSE(g.passed);

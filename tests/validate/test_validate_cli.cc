@@ -7,11 +7,11 @@
 
 #include <gtest/gtest.h>
 
-#include "app/plan_input.h"
+#include "workflows/validation/plan_input.h"
 #include "tests/app/run_twinpick.h"
 #include "tests/validate/crafted_plans.h"
 #include "tests/validate/validate_fixture.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::testing {
 namespace {
@@ -94,9 +94,9 @@ TEST(ValidateCli, MalformedInputExitsTwoAndWritesNothing) {
     const std::string path = bad + "/" + name;
     WriteText(path, text);
     try {
-      app::LoadPlanFile(path);
+      workflows::LoadPlanFile(path);
       ADD_FAILURE() << name << ": accepted";
-    } catch (const twin::InputError& e) {
+    } catch (const twinpick::InputError& e) {
       EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
     }
     if (!via_cli.count(name)) continue;
@@ -115,10 +115,10 @@ TEST(ValidateCli, MalformedInputExitsTwoAndWritesNothing) {
 
 TEST(PlanInput, DetectsTheFormatAndNamesLineAndField) {
   ValidateWorld& w = ValidateWorld::Get();
-  const app::PlanInput json = app::LoadPlanFile(w.dir + "/plan_a.json");
-  const app::PlanInput csv = app::LoadPlanFile(w.dir + "/plan_a.csv");
-  EXPECT_EQ(json.format, app::PlanFormat::kLogJson);
-  EXPECT_EQ(csv.format, app::PlanFormat::kCsv);
+  const workflows::PlanInput json = workflows::LoadPlanFile(w.dir + "/plan_a.json");
+  const workflows::PlanInput csv = workflows::LoadPlanFile(w.dir + "/plan_a.csv");
+  EXPECT_EQ(json.format, workflows::PlanFormat::kLogJson);
+  EXPECT_EQ(csv.format, workflows::PlanFormat::kCsv);
   ASSERT_EQ(json.plan.planned.size(), csv.plan.planned.size());
   for (size_t i = 0; i < csv.plan.planned.size(); ++i) {
     EXPECT_EQ(json.plan.planned[i].t_s, csv.plan.planned[i].t_s);
@@ -126,14 +126,14 @@ TEST(PlanInput, DetectsTheFormatAndNamesLineAndField) {
     EXPECT_EQ(json.plan.planned[i].gripper, csv.plan.planned[i].gripper);
   }
   try {
-    app::ParsePlanText("t_s,q1_rad,q2_rad,q3_rad,q4_rad,q5_rad,q6_rad,q7_rad,gripper\n0,0,0,0,0,0,0,0,0\n1,0,0,x,0,0,0,0,0\n",
+    workflows::ParsePlanText("t_s,q1_rad,q2_rad,q3_rad,q4_rad,q5_rad,q6_rad,q7_rad,gripper\n0,0,0,0,0,0,0,0,0\n1,0,0,x,0,0,0,0,0\n",
                        "p.csv");
     FAIL() << "no error";
-  } catch (const twin::InputError& e) {
+  } catch (const twinpick::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("p.csv: field 'line 3, column 4 (q3_rad)'"), std::string::npos) << e.what();
   }
   // A position outside the joint range is not bad input: the limit check rejects it later.
-  EXPECT_NO_THROW(app::ParsePlanText(
+  EXPECT_NO_THROW(workflows::ParsePlanText(
       "t_s,q1_rad,q2_rad,q3_rad,q4_rad,q5_rad,q6_rad,q7_rad,gripper\n0,0,0,0,0,0,0,0,0\n1,9,0,0,0,0,0,0,0\n", "p.csv"));
 }
 

@@ -11,7 +11,7 @@
 
 #include <gtest/gtest.h>
 
-#include "app/scene_planning.h"
+#include "workflows/evaluation/scene_planning.h"
 #include "planner/validation/scene_geometry.h"
 #include "twin/atomic_file.h"
 #include "twin/cell_model.h"
@@ -48,7 +48,7 @@ struct ValidateWorld {
       auto* v = new ValidateWorld();
       const auto catalog = twin::LoadObjectCatalog(twin::AssetsDir() + "/objects/catalog.json");
       v->scene_a = twin::GenerateScene(1, 1, catalog, twin::MjcfDir());
-      const app::ScenePlan planned = app::PlanScene("oracle", v->scene_a);
+      const workflows::ScenePlan planned = workflows::PlanScene("oracle", v->scene_a);
       EXPECT_TRUE(planned.ok) << planned.message;
       v->plan_a = planned.plan;
       v->model = twin::LoadSceneModel(v->scene_a, twin::MjcfDir());

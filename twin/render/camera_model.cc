@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <stdexcept>
 
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::render {
 
@@ -17,7 +17,7 @@ Eigen::Matrix3d CameraIntrinsics::K() const {
 CameraView CameraView::Fixed(const mjModel& m, const std::string& name) {
   const int id = mj_name2id(&m, mjOBJ_CAMERA, name.c_str());
   if (id < 0) {
-    throw twin::InputError("<model>", "camera", "no camera named '" + name + "' (model has " +
+    throw twinpick::InputError("<model>", "camera", "no camera named '" + name + "' (model has " +
                                                     std::to_string(m.ncam) + " cameras)");
   }
   return Fixed(m, id);
@@ -25,7 +25,7 @@ CameraView CameraView::Fixed(const mjModel& m, const std::string& name) {
 
 CameraView CameraView::Fixed(const mjModel& m, int camera_id) {
   if (camera_id < 0 || camera_id >= m.ncam) {
-    throw twin::InputError("<model>", "camera", "camera id " + std::to_string(camera_id) +
+    throw twinpick::InputError("<model>", "camera", "camera id " + std::to_string(camera_id) +
                                                     " outside [0, " + std::to_string(m.ncam) + ")");
   }
   CameraView view;

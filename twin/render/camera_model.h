@@ -37,9 +37,9 @@ struct CameraView {
   double azimuth_deg = 90.0;                 // free camera: MuJoCo azimuth (deg)
   double elevation_deg = -45.0;              // free camera: MuJoCo elevation (deg, < 0 looks down)
 
-  // The model camera called name; throws twin::InputError("<model>", "camera", ...) if absent.
+  // The model camera called name; throws twinpick::InputError("<model>", "camera", ...) if absent.
   static CameraView Fixed(const mjModel& m, const std::string& name);
-  // The model camera with this id; throws twin::InputError if out of [0, m.ncam).
+  // The model camera with this id; throws twinpick::InputError if out of [0, m.ncam).
   static CameraView Fixed(const mjModel& m, int camera_id);
   static CameraView Free(const Eigen::Vector3d& lookat_W_m, double distance_m, double azimuth_deg,
                          double elevation_deg);

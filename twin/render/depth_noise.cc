@@ -12,7 +12,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::render {
 namespace {
@@ -93,7 +93,7 @@ std::string Num(double x) {
 void CheckRange(const std::string& field, double value, double lo, double hi, bool lo_open = false) {
   const bool above_lo = lo_open ? value > lo : value >= lo;
   if (!(std::isfinite(value) && above_lo && value <= hi)) {
-    throw twin::InputError(kSource, field,
+    throw twinpick::InputError(kSource, field,
                            Num(value) + " is outside " + (lo_open ? "(" : "[") + Num(lo) + ", " + Num(hi) + "]");
   }
 }
@@ -114,25 +114,25 @@ void ValidateModel(const DepthNoiseModel& m) {
   CheckRange("model.random_dropout", m.random_dropout, 0.0, 1.0);
   CheckRange("model.mask_boundary_px", m.mask_boundary_px, 0, kMaxRadiusPx);
   if (m.occlusion_shadow && !(m.baseline_m > 0.0)) {
-    throw twin::InputError(kSource, "model.occlusion_shadow", "needs baseline_m > 0");
+    throw twinpick::InputError(kSource, "model.occlusion_shadow", "needs baseline_m > 0");
   }
 }
 
 // Types, sizes and focal length, then every depth finite and >= 0 (before anything changes).
 void ValidateInput(double fx_px, const cv::Mat* depth_m, const cv::Mat* mask) {
   if (depth_m == nullptr || depth_m->empty()) {
-    throw twin::InputError(kSource, "depth_m", "empty; expected an H x W CV_32FC1 image");
+    throw twinpick::InputError(kSource, "depth_m", "empty; expected an H x W CV_32FC1 image");
   }
   if (depth_m->type() != CV_32FC1) {
-    throw twin::InputError(kSource, "depth_m", "type " + TypeName(depth_m->type()) + "; expected CV_32FC1");
+    throw twinpick::InputError(kSource, "depth_m", "type " + TypeName(depth_m->type()) + "; expected CV_32FC1");
   }
-  if (depth_m->dims != 2) throw twin::InputError(kSource, "depth_m", "must be a 2-D image");
+  if (depth_m->dims != 2) throw twinpick::InputError(kSource, "depth_m", "must be a 2-D image");
   if (mask != nullptr && !mask->empty()) {
     if (mask->type() != CV_16UC1) {
-      throw twin::InputError(kSource, "mask", "type " + TypeName(mask->type()) + "; expected CV_16UC1");
+      throw twinpick::InputError(kSource, "mask", "type " + TypeName(mask->type()) + "; expected CV_16UC1");
     }
     if (mask->rows != depth_m->rows || mask->cols != depth_m->cols) {
-      throw twin::InputError(kSource, "mask",
+      throw twinpick::InputError(kSource, "mask",
                              "size " + std::to_string(mask->cols) + " x " + std::to_string(mask->rows) +
                                  "; expected the depth image's " + std::to_string(depth_m->cols) + " x " +
                                  std::to_string(depth_m->rows));
@@ -143,7 +143,7 @@ void ValidateInput(double fx_px, const cv::Mat* depth_m, const cv::Mat* mask) {
     const float* row = depth_m->ptr<float>(v);
     for (int u = 0; u < depth_m->cols; ++u) {
       if (!(std::isfinite(row[u]) && row[u] >= 0.0f)) {
-        throw twin::InputError(kSource, "depth_m",
+        throw twinpick::InputError(kSource, "depth_m",
                                "value " + std::to_string(row[u]) + " at (u, v) = (" + std::to_string(u) + ", " +
                                    std::to_string(v) + "); allowed: 0 (no return) or finite > 0 m");
       }
@@ -514,7 +514,7 @@ DepthNoiseModel DepthNoiseByName(const std::string& name) {
   if (name == "none") return DepthNoiseModel{};
   if (name == "kinect") return KinectModel();
   if (name == "d435") return D435Model();
-  throw twin::InputError("--depth-noise", "model", "unknown '" + name + "'; use none, kinect or d435");
+  throw twinpick::InputError("--depth-noise", "model", "unknown '" + name + "'; use none, kinect or d435");
 }
 
 void ApplyDepthNoise(const DepthNoiseModel& model, std::uint64_t seed, double fx_px, cv::Mat* depth_m,

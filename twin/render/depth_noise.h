@@ -55,7 +55,7 @@ struct DepthNoiseModel {
   bool IsNone() const { return name == "none"; }
 };
 
-// The models by name: "none", "kinect", "d435". Throws twin::InputError("--depth-noise",
+// The models by name: "none", "kinect", "d435". Throws twinpick::InputError("--depth-noise",
 // "model", "unknown '<name>'; use none, kinect or d435") otherwise.
 DepthNoiseModel DepthNoiseByName(const std::string& name);
 // The names DepthNoiseByName accepts, in that order.
@@ -63,7 +63,7 @@ const std::vector<std::string>& DepthNoiseNames();
 
 // Applies the model in place to depth_m (CV_32FC1) and, when not empty, mask (CV_16UC1, same
 // size). fx_px: the image's focal length (quantisation, shadow, surface angle). Throws
-// twin::InputError("depth noise", field, ...) for other types or sizes, a negative or
+// twinpick::InputError("depth noise", field, ...) for other types or sizes, a negative or
 // non-finite depth, fx_px outside (0, 1e5] or invalid model parameters, before changing
 // anything. Deterministic in seed (std::mt19937_64 and the project's own draws, no
 // std::*_distribution, whose algorithms differ between standard libraries). A model with

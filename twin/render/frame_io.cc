@@ -13,7 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "twin/atomic_file.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 #include "twin/object_json.h"
 #include "twin/render/media_module.h"
 
@@ -22,7 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-using twin::InputError;
+using twinpick::InputError;
 
 constexpr int kMaxImageSide_px = 16384;   // largest width / height accepted
 constexpr double kRigidTolerance = 1e-4;  // |R^T R - I| entries and |last row - (0 0 0 1)|

@@ -11,7 +11,7 @@
 //                            {"camera": "cam_pick", "mask_label": 3,
 //                             "p_WO_m": [x, y, z], "quat_WO_wxyz": [w, x, y, z],
 //                             "upright_axis_O": [0, 0, 1]}   (upright_axis_O optional)
-// Reading validates everything and throws twin::InputError naming the file, the field and the
+// Reading validates everything and throws twinpick::InputError naming the file, the field and the
 // allowed range: missing files, a depth image of another size than the camera JSON says, a mask
 // whose size differs from the depth's, NaN / infinite / negative depth, no pixel with the
 // target's label, a non-rigid X_WC, a target position outside the workspace box below.

@@ -3,7 +3,7 @@
 #include <string>
 
 #include "twin/cell_names.h"
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::render {
 
@@ -29,7 +29,7 @@ std::vector<std::uint16_t> BodyObjectLabels(const mjModel& m) {
       const int index = ObjectIndexOfBodyName(mj_id2name(&m, mjOBJ_BODY, a));
       if (index < 0) continue;
       if (index > 65534) {
-        throw twin::InputError("<model>", mj_id2name(&m, mjOBJ_BODY, a),
+        throw twinpick::InputError("<model>", mj_id2name(&m, mjOBJ_BODY, a),
                                "object index must be in [0, 65534] to fit a 16-bit label");
       }
       labels[b] = static_cast<std::uint16_t>(index + 1);

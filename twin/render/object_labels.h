@@ -11,7 +11,7 @@ namespace twinpick::render {
 int ObjectIndexOfBodyName(const char* name);
 
 // Per body id (size m.nbody): i + 1 when the body is "obj_<i>" or a descendant of it, else 0
-// (world, robot, table, rack, obstacles). Indices above 65534 throw twin::InputError.
+// (world, robot, table, rack, obstacles). Indices above 65534 throw twinpick::InputError.
 std::vector<std::uint16_t> BodyObjectLabels(const mjModel& m);
 
 }  // namespace twinpick::render

@@ -6,7 +6,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "twin/input_error.h"
+#include "common/input_error.h"
 #include "twin/render/egl_context.h"
 #include "twin/render/object_labels.h"
 
@@ -18,7 +18,7 @@ constexpr int kMaxImageSidePx = 8192;
 // Throw InputError unless 1 <= value <= kMaxImageSidePx.
 void CheckImageSide(int value, const char* field) {
   if (value < 1 || value > kMaxImageSidePx) {
-    throw twin::InputError("renderer", field, "is " + std::to_string(value) + ", must be in [1, " +
+    throw twinpick::InputError("renderer", field, "is " + std::to_string(value) + ", must be in [1, " +
                                                   std::to_string(kMaxImageSidePx) + "] px");
   }
 }
@@ -31,7 +31,7 @@ OffscreenRenderer::OffscreenRenderer(const mjModel& m, int width_px, int height_
   CheckImageSide(width_px, "width_px");
   CheckImageSide(height_px, "height_px");
   if (options.msaa_samples < 0 || options.msaa_samples > 16) {
-    throw twin::InputError("renderer", "msaa_samples", "must be in [0, 16]");
+    throw twinpick::InputError("renderer", "msaa_samples", "must be in [0, 16]");
   }
   body_label_ = BodyObjectLabels(m);
 
@@ -98,7 +98,7 @@ void OffscreenRenderer::RenderPass(const mjData& d, const CameraView& view, Pass
   // Camera: a model camera, or the free camera.
   if (view.IsFixed()) {
     if (view.fixed_camera_id >= model_.ncam) {
-      throw twin::InputError("<model>", "camera", "camera id " + std::to_string(view.fixed_camera_id) +
+      throw twinpick::InputError("<model>", "camera", "camera id " + std::to_string(view.fixed_camera_id) +
                                                       " outside [0, " + std::to_string(model_.ncam) + ")");
     }
     camera_.type = mjCAMERA_FIXED;

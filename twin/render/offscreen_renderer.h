@@ -33,7 +33,7 @@ class OffscreenRenderer {
   // m must outlive the renderer. Starts (or reuses) the process's EGL context, which must be
   // used from one thread. When width/height exceed m.vis.global.offwidth/offheight, the GL
   // context is made from a private copy of m with a large enough offscreen buffer.
-  // Throws twin::InputError for a size outside [1, 8192], std::runtime_error without EGL.
+  // Throws twinpick::InputError for a size outside [1, 8192], std::runtime_error without EGL.
   OffscreenRenderer(const mjModel& m, int width_px, int height_px, const RendererOptions& options = {});
   ~OffscreenRenderer();
   OffscreenRenderer(const OffscreenRenderer&) = delete;

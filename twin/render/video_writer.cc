@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <system_error>
 
-#include "twin/input_error.h"
+#include "common/input_error.h"
 
 namespace twinpick::render {
 namespace fs = std::filesystem;
@@ -17,7 +17,7 @@ void CheckFolderExists(const fs::path& target) {
   const fs::path folder = target.parent_path().empty() ? fs::path(".") : target.parent_path();
   std::error_code ec;
   if (!fs::is_directory(folder, ec)) {
-    throw twin::InputError(target.string(), "folder", "'" + folder.string() + "' does not exist");
+    throw twinpick::InputError(target.string(), "folder", "'" + folder.string() + "' does not exist");
   }
 }
 
@@ -35,14 +35,14 @@ VideoWriter::VideoWriter(const std::string& path, int width_px, int height_px, d
     : path_(path), width_px_(width_px), height_px_(height_px) {
   // Validate the request.
   const fs::path target(path);
-  if (LowerExtension(target) != ".mp4") throw twin::InputError(path, "extension", "must be .mp4");
+  if (LowerExtension(target) != ".mp4") throw twinpick::InputError(path, "extension", "must be .mp4");
   CheckFolderExists(target);
-  if (width_px < 1 || width_px > 8192) throw twin::InputError(path, "width_px", "must be in [1, 8192]");
-  if (height_px < 1 || height_px > 8192) throw twin::InputError(path, "height_px", "must be in [1, 8192]");
-  if (!(fps > 0.0 && fps <= 1000.0)) throw twin::InputError(path, "fps", "must be in (0, 1000]");
-  if (codecs.empty()) throw twin::InputError(path, "codecs", "must name at least one FourCC");
+  if (width_px < 1 || width_px > 8192) throw twinpick::InputError(path, "width_px", "must be in [1, 8192]");
+  if (height_px < 1 || height_px > 8192) throw twinpick::InputError(path, "height_px", "must be in [1, 8192]");
+  if (!(fps > 0.0 && fps <= 1000.0)) throw twinpick::InputError(path, "fps", "must be in (0, 1000]");
+  if (codecs.empty()) throw twinpick::InputError(path, "codecs", "must name at least one FourCC");
   for (const std::string& codec : codecs) {
-    if (codec.size() != 4) throw twin::InputError(path, "codecs", "'" + codec + "' is not a 4-character FourCC");
+    if (codec.size() != 4) throw twinpick::InputError(path, "codecs", "'" + codec + "' is not a 4-character FourCC");
   }
 
   // Open the temporary file (same folder, .mp4 kept for the muxer) with the first codec that works.

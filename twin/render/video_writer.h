@@ -21,7 +21,7 @@ class VideoWriter {
  public:
   // Opens path (must end in .mp4; its folder must exist) for width x height BGR frames at fps,
   // trying the FourCC codecs in order: H.264 "avc1", then MPEG-4 part 2 "mp4v".
-  // Throws twin::InputError for a bad path, size (1..8192 px) or fps ((0, 1000]), and
+  // Throws twinpick::InputError for a bad path, size (1..8192 px) or fps ((0, 1000]), and
   // std::runtime_error when no codec opens.
   VideoWriter(const std::string& path, int width_px, int height_px, double fps,
               const std::vector<std::string>& codecs = {"avc1", "mp4v"});
@@ -65,7 +65,7 @@ class VideoWriter {
 };
 
 // Encode image (CV_8UC1/3/4 or CV_16UC1) as PNG into path atomically (temp file + rename).
-// Throws twin::InputError when the folder does not exist, std::runtime_error on write failure.
+// Throws twinpick::InputError when the folder does not exist, std::runtime_error on write failure.
 void WriteKeyframePng(const std::string& path, const cv::Mat& image);
 
 }  // namespace twinpick::render

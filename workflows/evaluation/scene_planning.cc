@@ -1,0 +1,167 @@
+#include "workflows/evaluation/scene_planning.h"
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+
+#include "workflows/validation/perception_frame.h"
+#include "workflows/validation/sensor_capture.h"
+#include "planner/learning/grasp_networks.h"
+#include "planner/pickplace/oracle_planner.h"
+#include "planner/scripted/scripted_pick_place.h"
+#include "twin/cell_model.h"
+#include "twin/data_paths.h"
+#include "twin/gripper_state.h"
+#include "common/input_error.h"
+#include "twin/render/offscreen_renderer.h"
+
+namespace twinpick::workflows {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Networks loaded once per process, keyed by weights path (or the untrained seed).
+struct LoadedNetworks {
+  std::shared_ptr<const planner::learning::GraspNetworks> nets;
+  std::string label;
+};
+
+}  // namespace
+
+std::shared_ptr<const planner::learning::GraspNetworks> LoadPlannerNetworks(const PlanSceneOptions& o, double* load_s,
+                                                                            std::string* label) {
+  static std::mutex mutex;
+  static std::map<std::string, LoadedNetworks> cache;
+  const std::string path =
+      o.untrained ? std::string() : (o.weights_path.empty() ? planner::learning::DefaultWeightsPath() : o.weights_path);
+  const std::string key = o.untrained ? "untrained:" + std::to_string(o.untrained_seed) : path;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto it = cache.find(key);
+  *load_s = 0.0;
+  if (it == cache.end()) {
+    const auto t0 = Clock::now();
+    LoadedNetworks n;
+    if (o.untrained) {
+      n.nets = planner::learning::GraspNetworks::CreateUntrained(o.untrained_seed);
+      n.label = "untrained (seed " + std::to_string(o.untrained_seed) + ")";
+    } else {
+      n.nets = planner::learning::GraspNetworks::Load(path);
+      n.label = "weights " + path;
+    }
+    *load_s = Since(t0);
+    it = cache.emplace(key, n).first;
+  }
+  if (label) *label = it->second.label;
+  return it->second.nets;
+}
+
+void FillFromPlannerResult(const planner::pickplace::PickPlaceResult& r, ScenePlan* out) {
+  out->ok = r.ok;
+  out->failure = r.ok ? "" : planner::pickplace::ToString(r.failure);
+  out->message = r.message;
+  out->plan.planned = r.plan;
+  out->candidates = r.candidates;
+  out->survivors = r.survivors;
+  out->pick_trajectory_solves = r.pick_trajectory_solves;
+  out->place_trajectory_solves = r.place_trajectory_solves;
+  out->trajectory_ik_s = r.trajectory_ik_s;
+  out->grs_bin_used = r.grs_bin_used;
+  out->configs = r.chosen.configs;
+  for (const auto& [k, v] : r.timings_s) out->plan.meta.timings_s["plan_" + k] = v;
+}
+
+planner::pickplace::PickPlaceRequest MakeSensorRequest(const std::vector<planner::perception::DepthImage>& frames,
+                                                       const planner::pickplace::TargetPoseEstimate& target,
+                                                       const twin::StaticCell& cell,
+                                                       const planner::learning::GraspNetworks* networks,
+                                                       const planner::pickplace::PlannerOptions& options) {
+  planner::pickplace::PickPlaceRequest request;
+  request.frames = frames;
+  request.target_label = 1;
+  request.target = target;
+  request.cell = &cell;
+  request.networks = networks;
+  request.options = options;
+  return request;
+}
+
+const std::vector<std::string>& PlannerNames() {
+  static const std::vector<std::string> names = {"oracle", "scripted", "diffusion", "baseline"};
+  return names;
+}
+
+void CheckPlannerName(const std::string& name) {
+  const auto& names = PlannerNames();
+  if (std::find(names.begin(), names.end(), name) == names.end())
+    throw twinpick::InputError("--planner", "planner",
+                           "unknown planner '" + name + "'; use oracle, scripted, diffusion or baseline");
+}
+
+ScenePlan PlanScene(const std::string& planner, const twin::Scene& scene) {
+  static const PlanSceneOptions defaults;  // a named object: GCC 12 misreports a temporary of it
+  return PlanScene(planner, scene, defaults);
+}
+
+ScenePlan PlanScene(const std::string& planner, const twin::Scene& scene, const PlanSceneOptions& options) {
+  CheckPlannerName(planner);
+  // The scene's model in its rest state, the arm at ready.
+  twin::ModelPtr model = twin::LoadSceneModel(scene, twin::MjcfDir());
+  const twin::CellIndex idx = twin::CellIndex::Resolve(*model);
+  twin::DataPtr data = twin::MakeData(*model);
+  twin::SetReadyPose(*model, *data, idx);
+
+  ScenePlan out;
+  twin::LogMetadata& meta = out.plan.meta;
+  meta.planner = planner;
+  meta.planner_version = TWINPICK_VERSION;
+  meta.model_hash = twin::ModelHash(*model);
+  meta.seed = scene.seed;
+  meta.scenario = scene.scenario;
+  meta.target_object = scene.target_object;
+  meta.world = planner == "oracle" || planner == "scripted" ? "ground truth (" + planner + ")"
+                                                             : "sensors: " + options.sensors.Describe();
+  if (planner == "oracle") {
+    static const planner::pickplace::OracleOptions oracle_defaults;
+    const auto r = planner::pickplace::PlanOracle(*model, *data, idx, scene, oracle_defaults);
+    out.ok = r.ok;
+    out.failure = r.ok ? "" : planner::pickplace::ToString(r.failure);
+    out.message = r.message;
+    out.plan.planned = r.plan;
+    for (const auto& [k, v] : r.timings_s) meta.timings_s["plan_" + k] = v;
+  } else if (planner == "scripted") {
+    const auto r = planner::PlanScriptedPickPlace(*model, *data, idx, scene.target_object, scene.place_target_W_m);
+    out.ok = r.ok;
+    out.failure = r.ok ? "" : (r.grasp_width_m > 0.08 ? "no grasp" : "IK");
+    out.message = r.message;
+    out.plan.planned = r.plan;
+    for (const auto& [k, v] : r.timings_s) meta.timings_s["plan_" + k] = v;
+  } else {
+    // Perception planners: networks (cached), the twin's sensors, the static cell, plan.
+    double load_s = 0.0;
+    const auto networks = LoadPlannerNetworks(options, &load_s, &out.networks);
+    meta.timings_s["networks_load"] = load_s;
+    mj_forward(model.get(), data.get());
+    auto t0 = Clock::now();
+    render::OffscreenRenderer renderer(*model, options.render_width_px, options.render_height_px);
+    const twin::StaticCell& cell = CachedStaticCell(scene);
+    meta.timings_s["renderer_setup"] = Since(t0);
+    t0 = Clock::now();
+    SensorCapture capture = CaptureSensors(renderer, *model, *data, scene, scene.target_object, options.sensors);
+    const double perception_s = Since(t0);
+    meta.timings_s["perception"] = perception_s;
+    const planner::pickplace::PickPlaceRequest request =
+        MakeSensorRequest(capture.frames, capture.target, cell, networks.get(), options.planner);
+    const auto r = planner::pickplace::MakePickPlacePlanner(planner)->Plan(request);
+    FillFromPlannerResult(r, &out);
+    out.frames = std::move(capture.frames);
+    out.target = capture.target;
+    meta.timings_s["pipeline_total"] = perception_s + r.timings_s.at("total");
+  }
+  return out;
+}
+
+}  // namespace twinpick::workflows

@@ -1,0 +1,32 @@
+#pragma once
+// The operator's pre-flight report: one self-contained HTML page that opens offline (no
+// scripts, no external resources): a verdict banner (the element id="verdict" with
+// data-verdict="approved|rejected"), the table of checks, joint trajectories against their
+// limits and clearance over time as inline SVG, the keyframes as base64 PNG data URIs, the
+// physics video as a base64 MP4 data URI, and planner statistics (docs/preflight.md).
+#include <map>
+#include <string>
+
+#include "workflows/validation/validation_pipeline.h"
+
+namespace twinpick::workflows {
+
+struct PreflightInfo {
+  std::string title = "twinpick pre-flight";
+  std::string planner;                         // "" when the plan came from a file
+  std::string planner_message;                 // the planner's own one-line result
+  std::string world;                           // "ground truth (oracle)" or "sensors: ..." ("" = the plan's meta.world)
+  std::map<std::string, double> planner_timings_s;
+  std::string created_utc;
+};
+
+// The page. report.video_mp4 / keyframes_png are embedded when present.
+std::string RenderPreflightHtml(const ValidationReport& report, const PreflightInfo& info);
+
+// The page for a scene the planner found no plan for: a rejected banner with the reason.
+std::string RenderNoPlanHtml(const std::string& scene_label, const PreflightInfo& info, const std::string& reason);
+
+// RFC 4648 base64 of bytes.
+std::string Base64(const std::string& bytes);
+
+}  // namespace twinpick::workflows

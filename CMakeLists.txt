@@ -55,6 +55,9 @@ endif()
 # assets in <prefix>/share/twinpick (found relative to the executable, twin/data_paths.h), and
 # the docs. Relocatable: the tree can be moved after installing.
 include(GNUInstallDirs)
+# Installing (and cpack) copies what was built and never builds: a package made beside a running
+# test suite must not relink the binaries the tests are running.
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
 install(TARGETS twinpick RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS twinpick_torch twinpick_media LIBRARY DESTINATION lib/twinpick)
 install(DIRECTORY mjcf assets DESTINATION ${CMAKE_INSTALL_DATADIR}/twinpick)

@@ -23,42 +23,6 @@ struct PlanFlags {
   int threads = 0;  // candidate threads of the diffusion planner (0 = all cores)
 };
 
-// Plan from a frames folder (docs/frames_format.md): no scene, no ground truth.
-ScenePlan PlanFromFrames(const PlanFlags& flags) {
-  if (flags.planner != "diffusion" && flags.planner != "baseline")
-    throw twinpick::InputError("--planner", "planner",
-                           "--frames plans with a perception planner (diffusion or baseline); '" + flags.planner +
-                               "' plans from ground truth, which a frames folder does not hold");
-  if (flags.scenario < 1 || flags.scenario > 3)
-    throw twinpick::InputError("--scenario", "scenario", "must be 1, 2 or 3 (the cell's static layout), got " +
-                                                         std::to_string(flags.scenario));
-  // Read and check everything before planning.
-  const render::TargetSpec target = render::ReadTargetSpec(flags.frames);
-  const render::SensorFrame frame = render::ReadSensorFrameFiles(flags.frames, target.camera);
-  render::CheckTargetVisible(frame, target, flags.frames);
-  PlanSceneOptions options;
-  options.planner.threads = flags.threads;
-  options.planner.Validate();
-  double load_s = 0.0;
-  ScenePlan out;
-  const auto networks = LoadPlannerNetworks(options, &load_s, &out.networks);
-  const twin::StaticCell& cell = CachedStaticCell(flags.scenario);
-  std::vector<planner::perception::DepthImage> frames = {TargetOnlyImage(frame, target.mask_label)};
-  planner::pickplace::TargetPoseEstimate estimate{target.X_WO, target.upright_axis_O};
-  const auto request = MakeSensorRequest(frames, estimate, cell, networks.get(), options.planner);
-  const auto r = planner::pickplace::MakePickPlacePlanner(flags.planner)->Plan(request);
-  // The plan file: no scene model is known (model_hash empty; replay it with --scene).
-  twin::LogMetadata& meta = out.plan.meta;
-  meta.planner = flags.planner;
-  meta.planner_version = TWINPICK_VERSION;
-  meta.scenario = flags.scenario;
-  meta.target_object = static_cast<int>(target.mask_label) - 1;
-  meta.world = "sensors: frames " + flags.frames;
-  meta.timings_s["networks_load"] = load_s;
-  FillFromPlannerResult(r, &out);
-  return out;
-}
-
 }  // namespace
 
 void RegisterPlanCommand(CLI::App& app, int& exit_code) {
@@ -89,7 +53,7 @@ void RegisterPlanCommand(CLI::App& app, int& exit_code) {
       if (!flags->scene.empty()) throw twinpick::InputError("--frames", "frames", "give --frames or --scene, not both");
       std::cerr << "twinpick plan: planner " << flags->planner << " from frames " << flags->frames << ", scenario "
                 << flags->scenario << " cell\n";
-      plan = PlanFromFrames(*flags);
+      plan = PlanFromFrames(flags->planner, flags->scenario, flags->frames, flags->threads);
     } else {
       twin::Scene scene;
       if (!flags->scene.empty()) {

@@ -16,6 +16,8 @@
 #include "twin/data_paths.h"
 #include "twin/gripper_state.h"
 #include "common/input_error.h"
+#include "planner/pickplace/pick_place_planner.h"
+#include "twin/render/frame_io.h"
 #include "twin/render/offscreen_renderer.h"
 
 namespace twinpick::workflows {
@@ -163,5 +165,42 @@ ScenePlan PlanScene(const std::string& planner, const twin::Scene& scene, const 
   }
   return out;
 }
+
+// Plan from a frames folder (docs/frames_format.md): no scene, no ground truth.
+ScenePlan PlanFromFrames(const std::string& planner_name, int scenario, const std::string& frames_dir, int threads) {
+  if (planner_name != "diffusion" && planner_name != "baseline")
+    throw twinpick::InputError("--planner", "planner",
+                           "--frames plans with a perception planner (diffusion or baseline); '" + planner_name +
+                               "' plans from ground truth, which a frames folder does not hold");
+  if (scenario < 1 || scenario > 3)
+    throw twinpick::InputError("--scenario", "scenario", "must be 1, 2 or 3 (the cell's static layout), got " +
+                                                         std::to_string(scenario));
+  // Read and check everything before planning.
+  const render::TargetSpec target = render::ReadTargetSpec(frames_dir);
+  const render::SensorFrame frame = render::ReadSensorFrameFiles(frames_dir, target.camera);
+  render::CheckTargetVisible(frame, target, frames_dir);
+  PlanSceneOptions options;
+  options.planner.threads = threads;
+  options.planner.Validate();
+  double load_s = 0.0;
+  ScenePlan out;
+  const auto networks = LoadPlannerNetworks(options, &load_s, &out.networks);
+  const twin::StaticCell& cell = CachedStaticCell(scenario);
+  std::vector<planner::perception::DepthImage> frames = {TargetOnlyImage(frame, target.mask_label)};
+  planner::pickplace::TargetPoseEstimate estimate{target.X_WO, target.upright_axis_O};
+  const auto request = MakeSensorRequest(frames, estimate, cell, networks.get(), options.planner);
+  const auto r = planner::pickplace::MakePickPlacePlanner(planner_name)->Plan(request);
+  // The plan file: no scene model is known (model_hash empty; replay it with --scene).
+  twin::LogMetadata& meta = out.plan.meta;
+  meta.planner = planner_name;
+  meta.planner_version = TWINPICK_VERSION;
+  meta.scenario = scenario;
+  meta.target_object = static_cast<int>(target.mask_label) - 1;
+  meta.world = "sensors: frames " + frames_dir;
+  meta.timings_s["networks_load"] = load_s;
+  FillFromPlannerResult(r, &out);
+  return out;
+}
+
 
 }  // namespace twinpick::workflows

@@ -87,4 +87,9 @@ std::shared_ptr<const planner::learning::GraspNetworks> LoadPlannerNetworks(cons
 ScenePlan PlanScene(const std::string& planner, const twin::Scene& scene);
 ScenePlan PlanScene(const std::string& planner, const twin::Scene& scene, const PlanSceneOptions& options);
 
+// Plans from a frames folder alone (docs/frames_format.md: depth, camera, target mask and pose
+// estimate) in the given scenario's static cell, with a perception planner ("diffusion" or
+// "baseline"); no scene, no ground truth. InputError naming the file / flag for bad input.
+ScenePlan PlanFromFrames(const std::string& planner_name, int scenario, const std::string& frames_dir, int threads);
+
 }  // namespace twinpick::workflows

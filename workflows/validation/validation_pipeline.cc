@@ -1,5 +1,7 @@
 #include "workflows/validation/validation_pipeline.h"
 
+#include "workflows/validation/temp_folder.h"
+
 #include <algorithm>
 #include <chrono>
 #include <memory>
@@ -40,18 +42,6 @@ std::string ReadBytes(const std::string& path) {
 }
 
 // A private temporary directory, removed with the object.
-struct TempDir {
-  std::string path;
-  TempDir() {
-    std::string tmpl = (fs::temp_directory_path() / "twinpick-validate-XXXXXX").string();
-    if (!mkdtemp(tmpl.data())) throw std::runtime_error("cannot create a temporary directory in " + fs::temp_directory_path().string());
-    path = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
 
 // Scene identity: the plan's model hash (when it has one) against the scene's, the target index.
 val::CheckResult SceneCheck(const PlanInput& input, const twin::Scene& scene, const std::string& hash, int target) {
@@ -132,6 +122,7 @@ void ValidationOptions::Validate() const {
   if (!(sweep.max_step_m >= 1e-4 && sweep.max_step_m <= 0.001))
     throw twinpick::InputError("--max-step", "max_step", "sweep step must be in [0.0001, 0.001] m");
   video.Validate();
+  if (run_monte_carlo) monte_carlo.Validate();
 }
 
 twin::Scene SceneForPlan(const PlanInput& input, const std::string& scene_flag) {
@@ -222,7 +213,7 @@ ValidationReport RunValidation(const PlanInput& input, const twin::Scene& scene,
   } else {
     progress << "  physics execution in the twin" << (options.video.enabled ? " (with video)" : "") << "\n";
     t0 = Clock::now();
-    std::unique_ptr<TempDir> temp;
+    std::unique_ptr<TempFolder> temp;
     ReplayRequest req;
     req.scene = scene;
     req.plan = input.plan;
@@ -231,7 +222,7 @@ ValidationReport RunValidation(const PlanInput& input, const twin::Scene& scene,
     req.video = options.video;
     req.label = "validate";
     if (options.recordings_dir.empty()) {
-      temp = std::make_unique<TempDir>();
+      temp = std::make_unique<TempFolder>("twinpick-validate");
       req.recordings_dir = temp->path;
     } else {
       req.recordings_dir = options.recordings_dir;
@@ -265,6 +256,34 @@ ValidationReport RunValidation(const PlanInput& input, const twin::Scene& scene,
     rep.checks.push_back(phys);
     rep.checks.push_back(TrackingCheck(rep.verdict.tracking));
     rep.timings_s["physics"] = Since(t0);
+    // 6. The same plan in perturbed twins: how likely it is to work on the real cell.
+    if (options.run_monte_carlo) {
+      progress << "  monte carlo: " << options.monte_carlo.trials << " perturbed executions\n";
+      t0 = Clock::now();
+      rep.monte_carlo = RunMonteCarlo(scene, input.plan.planned, rep.target_object, options.monte_carlo, progress);
+      rep.monte_carlo_ran = true;
+      val::CheckResult mc;
+      mc.id = "monte_carlo";
+      mc.title = "Success under the cell's uncertainty";
+      mc.limit_source = "95 % Wilson lower bound >= --min-success (" + options.monte_carlo.uncertainty_source + ")";
+      mc.passed = rep.monte_carlo.approved;
+      std::ostringstream summary;
+      summary << rep.monte_carlo.successes << "/" << rep.monte_carlo.options.trials << " succeeded, P = "
+              << val::Num(100.0 * rep.monte_carlo.success_probability) << " % (95 % interval "
+              << val::Num(100.0 * rep.monte_carlo.interval_lo) << "-" << val::Num(100.0 * rep.monte_carlo.interval_hi)
+              << " %), needed lower bound >= " << val::Num(100.0 * options.monte_carlo.min_success) << " %";
+      mc.summary = summary.str();
+      for (const auto& f : rep.monte_carlo.influences) {
+        if (!f.significant || mc.violations.size() == 3) break;
+        val::Violation v;
+        v.where = "monte carlo";
+        v.message = f.sentence;
+        mc.violations.push_back(v);
+      }
+      mc.violation_count = static_cast<int>(mc.violations.size());
+      rep.checks.push_back(mc);
+      rep.timings_s["monte_carlo"] = Since(t0);
+    }
   }
 
   // Verdict: approved when no check failed and the physics ran and succeeded.

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "workflows/validation/monte_carlo.h"
 #include "workflows/validation/plan_input.h"
 #include "workflows/validation/replay_pipeline.h"
 #include "planner/validation/check_result.h"
@@ -22,6 +23,11 @@ struct ValidationOptions {
   planner::validation::GripperCheckOptions gripper;
   VideoOptions video;              // video.enabled: record video + keyframes of the physics run
   std::string recordings_dir;      // where the physics run directory goes; "" = a temporary directory, deleted
+  // Monte Carlo (issue 14): trials > 0 also runs the plan in that many perturbed twins after the
+  // nominal run; the plan is approved only when the nominal checks pass and the success
+  // probability's 95 % lower bound is >= monte_carlo.min_success.
+  MonteCarloOptions monte_carlo;
+  bool run_monte_carlo = false;
   void Validate() const;           // throws twinpick::InputError("--margin" / "--self-margin" / video flags, ...)
 };
 
@@ -51,6 +57,9 @@ struct ValidationReport {
   std::string video_mp4;             // bytes of the video (video.enabled)
   std::vector<std::pair<std::string, std::string>> keyframes_png;  // (name, PNG bytes)
   std::map<std::string, double> timings_s;  // validation stages
+  // Monte Carlo (when it ran: the nominal physics ran and options.run_monte_carlo).
+  bool monte_carlo_ran = false;
+  MonteCarloReport monte_carlo;
 };
 
 // Throws twinpick::InputError only for bad options; a plan that fails is a report with approved = false.

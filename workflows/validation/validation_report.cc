@@ -30,6 +30,7 @@ void PrintValidationReport(const ValidationReport& report, std::ostream& out, in
   out << (report.approved ? "VERDICT: APPROVED" : "VERDICT: REJECTED") << "\n";
   for (const auto& r : report.reasons) out << "  reason: " << r << "\n";
   if (!report.run_dir.empty()) out << "  physics run directory: " << report.run_dir << "\n";
+  if (report.monte_carlo_ran) out << MonteCarloText(report.monte_carlo);
 }
 
 nlohmann::json ValidationReportToJson(const ValidationReport& report) {
@@ -80,6 +81,7 @@ nlohmann::json ValidationReportToJson(const ValidationReport& report) {
                                 {"p95_rad", Number(report.verdict.tracking.p95_rad)},
                                 {"worst_joint", report.verdict.tracking.worst_joint},
                                 {"t_at_max_s", Number(report.verdict.tracking.t_at_max_s)}};
+  if (report.monte_carlo_ran) j["monte_carlo"] = ToJson(report.monte_carlo);
   nlohmann::json t = nlohmann::json::object();
   for (const auto& [k, v] : report.timings_s) t[k] = Number(v);
   j["timings_s"] = t;

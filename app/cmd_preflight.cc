@@ -16,6 +16,7 @@
 #include "common/input_error.h"
 #include "twin/object_catalog.h"
 #include "twin/run_dir.h"
+#include "twin/uncertainty_model.h"
 
 namespace twinpick::app {
 
@@ -48,8 +49,25 @@ void RegisterPreflightCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--height", flags->options.video.height_px, "video height in pixels")->capture_default_str();
   cmd->add_option("--camera", flags->options.video.camera, "camera of the video (cam_overview, cam_pick, cam_rack)")
       ->capture_default_str();
-  cmd->callback([flags, &exit_code]() {
+  // Monte Carlo (issue 14): the plan in perturbed twins, the probability and what it hinges on.
+  MonteCarloOptions& mc = flags->options.monte_carlo;
+  mc.trials = 0;
+  auto uncertainty = std::make_shared<std::string>();
+  cmd->add_option("--trials", mc.trials, "Monte Carlo: perturbed executions, [0, 100000] (0 = none)")->capture_default_str();
+  cmd->add_option("--uncertainty", *uncertainty, "Monte Carlo: the cell's uncertainty JSON (default: documented defaults)");
+  cmd->add_option("--min-success", mc.min_success, "Monte Carlo: approve when the 95 % lower bound >= this, [0, 1]")
+      ->capture_default_str();
+  cmd->add_option("--trial-seed", mc.seed, "Monte Carlo: seed of the perturbations")->capture_default_str();
+  cmd->add_option("--threads", mc.threads, "Monte Carlo: threads, [0, 64] (0 = all cores)")->capture_default_str();
+  cmd->callback([flags, uncertainty, &exit_code]() {
     // Every input checked before any work.
+    MonteCarloOptions& mc = flags->options.monte_carlo;
+    if (mc.trials < 0 || mc.trials > 100000) throw twinpick::InputError("--trials", "trials", "must be in [0, 100000]");
+    flags->options.run_monte_carlo = mc.trials > 0;
+    if (!uncertainty->empty()) {
+      mc.uncertainty = twin::LoadUncertaintyModel(*uncertainty);
+      mc.uncertainty_source = *uncertainty;
+    }
     flags->options.Validate();
     CheckPlannerName(flags->planner);
     if (flags->scene.empty() && flags->scenario == 0 && flags->plan.empty())

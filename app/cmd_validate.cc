@@ -48,7 +48,7 @@ void RegisterValidateCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--uncertainty", flags->uncertainty, "Monte Carlo: the cell's uncertainty JSON (default: the documented defaults)");
   cmd->add_option("--min-success", mc.min_success, "Monte Carlo: approve when the 95 % lower bound of P(success) >= this, [0, 1]")
       ->capture_default_str();
-  cmd->add_option("--seed", mc.seed, "Monte Carlo: seed of the perturbations (same seed, same report)")->capture_default_str();
+  cmd->add_option("--trial-seed", mc.seed, "Monte Carlo: seed of the perturbations (same seed, same report)")->capture_default_str();
   cmd->add_option("--threads", mc.threads, "Monte Carlo: threads, [0, 64] (0 = all cores; the report does not depend on it)")
       ->capture_default_str();
   cmd->add_option("--frames", flags->frames, "validate in the perceived twin built from this frames folder (docs/frames_format.md)");

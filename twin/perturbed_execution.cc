@@ -123,7 +123,8 @@ JointTrajectory PerturbPlan(const JointTrajectory& plan, const Perturbation& p) 
 }
 
 Verdict ExecutePerturbed(const mjModel& nominal, const CellIndex& idx, const JointTrajectory& plan,
-                         const JudgeTask& task, const Perturbation& p) {
+                         const JudgeTask& task, const Perturbation& p, const FrameCallback& on_frame,
+                         double frame_period_s) {
   ModelPtr model(mj_copyModel(nullptr, &nominal));
   mjModel& m = *model;
   const int target_body = idx.object_bodies.at(static_cast<size_t>(task.target_object));
@@ -131,7 +132,8 @@ Verdict ExecutePerturbed(const mjModel& nominal, const CellIndex& idx, const Joi
   DataPtr data = MakeData(m);
   PerturbObjects(m, *data, idx, target_body, p);
   mj_forward(&m, data.get());
-  const ExecutionResult exec = ExecuteTrajectory(m, *data, idx, PerturbPlan(plan, p), ExecutorOptions{});
+  const ExecutionResult exec = ExecuteTrajectory(m, *data, idx, PerturbPlan(plan, p), ExecutorOptions{}, on_frame,
+                                                 frame_period_s);
   return JudgeOutcome(m, *data, idx, task, exec);
 }
 

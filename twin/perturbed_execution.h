@@ -18,8 +18,10 @@ namespace twinpick::twin {
 JointTrajectory PerturbPlan(const JointTrajectory& plan, const Perturbation& p);
 
 // Copies `nominal` (a scene model: twin::LoadSceneModel), applies p (target = task.target_object),
-// executes the perturbed plan from the scene's rest state and judges it.
+// executes the perturbed plan from the scene's rest state and judges it. on_frame (every
+// frame_period_s of simulated time) sees the perturbed state, e.g. to record a video.
 Verdict ExecutePerturbed(const mjModel& nominal, const CellIndex& idx, const JointTrajectory& plan,
-                         const JudgeTask& task, const Perturbation& p);
+                         const JudgeTask& task, const Perturbation& p, const FrameCallback& on_frame = nullptr,
+                         double frame_period_s = 0.0);
 
 }  // namespace twinpick::twin

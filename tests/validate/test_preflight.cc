@@ -30,8 +30,8 @@ std::string ReadText(const std::string& path) {
 // Two reports, made once: the oracle's plan planned now (approved), and the plan for scene A
 // validated against scene B (rejected).
 struct Reports {
-  std::string approved_dir, rejected_dir, approved_html, rejected_html;
-  RunResult approved_run, rejected_run;
+  std::string approved_dir, rejected_dir, approved_html, rejected_html, robust_dir, robust_html;
+  RunResult approved_run, rejected_run, robust_run;
   static Reports& Get() {
     static Reports* r = [] {
       ValidateWorld& w = ValidateWorld::Get();
@@ -47,6 +47,13 @@ struct Reports {
       // Rejected: the plan for scene A against scene B (no physics: the checks run, the twin is skipped).
       p->rejected_run = RunTwinpick("preflight --scene " + w.SceneBFile() + " --plan " + w.dir + "/plan_a.json -o " +
                                     p->rejected_html + video);
+      // Monte Carlo under a cell 4 cm off (issue 14): rejected, with the worst trial's video.
+      p->robust_dir = w.dir + "/preflight_mc";
+      fs::create_directories(p->robust_dir);
+      p->robust_html = p->robust_dir + "/report.html";
+      std::ofstream(w.dir + "/loose_cell.json") << R"({"object_position_sigma_m": 0.04})";
+      p->robust_run = RunTwinpick("preflight --scene " + w.dir + "/scene_a.json --plan " + w.dir + "/plan_a.json --trials 6 " +
+                                  "--threads 2 --uncertainty " + w.dir + "/loose_cell.json -o " + p->robust_html + video);
       return p;
     }();
     return *r;
@@ -74,6 +81,14 @@ void CheckReportFiles() {
   EXPECT_EQ(ok.find("https://"), std::string::npos);
   EXPECT_EQ(ok.find("<script"), std::string::npos);
   EXPECT_NE(bad.find("recorded for another scene"), std::string::npos);
+  // The robustness section: probability, classes, influences, outcome strips, the worst trial filmed.
+  EXPECT_EQ(r.robust_run.exit_code, 1) << r.robust_run.output;
+  const std::string mc = ReadText(r.robust_html);
+  EXPECT_NE(mc.find("id=\"robustness\" data-approved=\"false\""), std::string::npos);
+  EXPECT_NE(mc.find("id=\"mc-influences\""), std::string::npos);
+  EXPECT_NE(mc.find("class=\"strip\""), std::string::npos);
+  EXPECT_NE(mc.find("id=\"worst-video\""), std::string::npos);
+  EXPECT_NE(mc.find("data-check=\"monte_carlo\" data-status=\"FAIL\""), std::string::npos);
   EXPECT_NE(bad.find("data-check=\"scene\" data-status=\"FAIL\""), std::string::npos);
 }
 
@@ -132,7 +147,7 @@ const std::vector<PageCheck>& ChromiumPages() {
     Reports& r = Reports::Get();
     const std::string control = ValidateWorld::Get().dir + "/control.html";
     std::ofstream(control) << "<html><body><p>x</p><script>console.error('deliberate'); nosuchfn();</script></body></html>";
-    return LoadInChromium({r.approved_html, r.rejected_html, control});
+    return LoadInChromium({r.approved_html, r.rejected_html, control, r.robust_html});
   }();
   return pages;
 }
@@ -157,7 +172,8 @@ TEST(Preflight, WritesOneSelfContainedHtmlThatLoadsCleanlyInChromium) {
     std::string word;
     int r, g, b;  // banner colour
   };
-  for (const Case& c : {Case{0, "approved", 0x1e, 0x8e, 0x3e}, Case{1, "rejected", 0xc5, 0x22, 0x1f}}) {
+  for (const Case& c : {Case{0, "approved", 0x1e, 0x8e, 0x3e}, Case{1, "rejected", 0xc5, 0x22, 0x1f},
+                        Case{3, "rejected", 0xc5, 0x22, 0x1f}}) {
     const PageCheck& p = pages.at(c.page);
     EXPECT_EQ(p.console, "") << c.word << ": console messages";
     EXPECT_NE(p.dom.find("id=\"verdict\""), std::string::npos) << c.word;

@@ -169,7 +169,8 @@ MonteCarloReport RunMonteCarlo(const twin::Scene& scene, const JointTrajectory& 
   r.success_probability = static_cast<double>(r.successes) / options.trials;
   std::tie(r.interval_lo, r.interval_hi) = Wilson95(r.successes, options.trials);
   const twinpick::twin::SceneObject& o = scene.objects.at(static_cast<size_t>(target_object));
-  r.influences = AnalyseInfluences(r.trials, Eigen::Vector2d(o.p_WO_m.x(), o.p_WO_m.y()));
+  r.radial_W = Eigen::Vector2d(o.p_WO_m.x(), o.p_WO_m.y());
+  r.influences = AnalyseInfluences(r.trials, r.radial_W);
   r.approved = r.interval_lo >= options.min_success;
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;

@@ -59,6 +59,7 @@ struct MonteCarloReport {
   double success_probability = 0.0, interval_lo = 0.0, interval_hi = 1.0;  // Wilson 95 %
   std::map<std::string, int> outcomes;  // class -> trials
   std::vector<Influence> influences;    // most significant first (only features that vary)
+  Eigen::Vector2d radial_W = Eigen::Vector2d::UnitX();  // robot base -> target, for "further from the robot"
   int worst_trial = -1;                 // a failed trial farthest from success (largest place error), -1 if none
   bool approved = false;
   double wall_s = 0.0;

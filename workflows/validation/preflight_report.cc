@@ -1,6 +1,10 @@
 #include "workflows/validation/preflight_report.h"
 
 #include <algorithm>
+
+#include "twin/uncertainty_model.h"
+
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -186,6 +190,69 @@ std::string Media(const ValidationReport& rep) {
   return s;
 }
 
+// Outcome against one perturbation: each trial a dot at its value, successes above, failures below.
+std::string OutcomeStrip(const MonteCarloReport& mc, size_t feature, const Eigen::Vector2d& radial_W) {
+  std::vector<double> x;
+  std::string name, unit;
+  for (const auto& t : mc.trials) {
+    const auto f = twin::PerturbationFeatures(t.perturbation, radial_W)[feature];
+    x.push_back(f.value);
+    name = f.name;
+    unit = f.unit;
+  }
+  const double lo = *std::min_element(x.begin(), x.end()), hi = *std::max_element(x.begin(), x.end());
+  const double w = 560, h = 90, left = 70, span = hi > lo ? hi - lo : 1.0;
+  std::string s = "<svg class=\"strip\" width=\"" + Fmt(left + w + 20) + "\" height=\"" + Fmt(h + 40) +
+                  "\" xmlns=\"http://www.w3.org/2000/svg\"><text x=\"4\" y=\"14\" font-size=\"12\">" + HtmlEscape(name) +
+                  (unit.empty() ? "" : " [" + HtmlEscape(unit) + "]") + "</text>" +
+                  "<text x=\"4\" y=\"38\" font-size=\"11\" fill=\"#2ca02c\">success</text>" +
+                  "<text x=\"4\" y=\"78\" font-size=\"11\" fill=\"#d62728\">failure</text>";
+  for (size_t i = 0; i < x.size(); ++i) {
+    const bool ok = mc.trials[i].success;
+    const double cx = left + w * (x[i] - lo) / span, cy = (ok ? 34.0 : 74.0) + 6.0 * ((i * 7) % 3) - 6.0;
+    s += "<circle cx=\"" + Fmt(cx) + "\" cy=\"" + Fmt(cy) + "\" r=\"3\" fill=\"" + (ok ? "#2ca02c" : "#d62728") +
+         "\" fill-opacity=\"0.7\"><title>trial " + std::to_string(i) + ": " + HtmlEscape(mc.trials[i].outcome) + "</title></circle>";
+  }
+  s += "<text x=\"" + Fmt(left) + "\" y=\"" + Fmt(h + 20) + "\" font-size=\"11\">" + Fmt(lo) + "</text><text x=\"" +
+       Fmt(left + w - 40) + "\" y=\"" + Fmt(h + 20) + "\" font-size=\"11\">" + Fmt(hi) + "</text></svg>";
+  return s;
+}
+
+// The Monte Carlo section: probability, classes, what the failures go with, the worst trial.
+std::string Robustness(const ValidationReport& rep, const Eigen::Vector2d& radial_W) {
+  if (!rep.monte_carlo_ran) return "";
+  const MonteCarloReport& mc = rep.monte_carlo;
+  std::string s = "<h2>Robustness under the cell's uncertainty</h2><p id=\"robustness\" data-approved=\"" +
+                  std::string(mc.approved ? "true" : "false") + "\">P(success) = <b>" + Fmt(100.0 * mc.success_probability) +
+                  " %</b> (95 % interval " + Fmt(100.0 * mc.interval_lo) + "&ndash;" + Fmt(100.0 * mc.interval_hi) + " %) over " +
+                  std::to_string(mc.options.trials) + " perturbed executions (uncertainty: " + HtmlEscape(mc.options.uncertainty_source) +
+                  ", seed " + std::to_string(mc.options.seed) + "); needed: lower bound &ge; " + Fmt(100.0 * mc.options.min_success) +
+                  " % &rarr; <b>" + (mc.approved ? "APPROVED" : "REJECTED") + "</b>.</p><table id=\"mc-outcomes\"><tr><th>outcome</th><th>trials</th></tr>";
+  for (const auto& [k, n] : mc.outcomes) s += "<tr><td>" + HtmlEscape(k) + "</td><td>" + std::to_string(n) + "</td></tr>";
+  s += "</table><table id=\"mc-influences\"><tr><th>perturbation</th><th>AUC</th><th>p (Bonferroni)</th><th>finding</th></tr>";
+  for (size_t i = 0; i < mc.influences.size() && i < 6; ++i) {
+    const auto& f = mc.influences[i];
+    s += "<tr data-significant=\"" + std::string(f.significant ? "true" : "false") + "\"><td>" + HtmlEscape(f.feature) + "</td><td>" +
+         Fmt(f.auc) + "</td><td>" + Fmt(f.p_value) + "</td><td>" + (f.significant ? "<b>" : "") + HtmlEscape(f.sentence) +
+         (f.significant ? "</b>" : "") + "</td></tr>";
+  }
+  s += "</table><div class=\"plots\">";
+  // The two most influential perturbations (by feature order of the analysis).
+  const auto names = twin::PerturbationFeatures(mc.trials.front().perturbation, radial_W);
+  for (size_t i = 0; i < mc.influences.size() && i < 2; ++i)
+    for (size_t f = 0; f < names.size(); ++f)
+      if (names[f].name == mc.influences[i].feature) s += OutcomeStrip(mc, f, radial_W);
+  s += "</div>";
+  if (mc.worst_trial >= 0) {
+    const auto& w = mc.trials[static_cast<size_t>(mc.worst_trial)];
+    s += "<p>Worst trial #" + std::to_string(w.index) + ": " + HtmlEscape(w.outcome) + " &mdash; " + HtmlEscape(w.reason) + ".</p>";
+    if (!rep.monte_carlo_worst_mp4.empty())
+      s += "<video id=\"worst-video\" controls muted preload=\"metadata\" width=\"640\" src=\"data:video/mp4;base64," +
+           Base64(rep.monte_carlo_worst_mp4) + "\"></video>\n";
+  }
+  return s;
+}
+
 }  // namespace
 
 std::string Base64(const std::string& bytes) {
@@ -222,6 +289,7 @@ std::string RenderPreflightHtml(const ValidationReport& rep, const PreflightInfo
   s += ChecksTable(rep);
   s += Plots(rep);
   s += Media(rep);
+  s += Robustness(rep, rep.monte_carlo.radial_W);
   s += StatsTable(&rep, info);
   s += "</body></html>\n";
   return s;

@@ -3,7 +3,9 @@
 // scripts, no external resources): a verdict banner (the element id="verdict" with
 // data-verdict="approved|rejected"), the table of checks, joint trajectories against their
 // limits and clearance over time as inline SVG, the keyframes as base64 PNG data URIs, the
-// physics video as a base64 MP4 data URI, and planner statistics (docs/preflight.md).
+// physics video as a base64 MP4 data URI, with --trials the robustness section (id="robustness":
+// P(success) with its interval, outcome classes, what the failures go with, outcome strips of the
+// two most influential perturbations, the worst trial's video) and planner statistics (docs/preflight.md).
 #include <map>
 #include <string>
 

@@ -1,7 +1,5 @@
 #include "workflows/validation/validation_pipeline.h"
 
-#include "workflows/validation/temp_folder.h"
-
 #include <algorithm>
 #include <chrono>
 #include <memory>
@@ -11,6 +9,9 @@
 #include <sstream>
 
 #include "planner/validation/scene_geometry.h"
+#include "twin/perturbed_execution.h"
+#include "workflows/validation/run_recorder.h"
+#include "workflows/validation/temp_folder.h"
 #include "twin/cell_model.h"
 #include "twin/data_paths.h"
 #include "common/input_error.h"
@@ -283,6 +284,19 @@ ValidationReport RunValidation(const PlanInput& input, const twin::Scene& scene,
       mc.violation_count = static_cast<int>(mc.violations.size());
       rep.checks.push_back(mc);
       rep.timings_s["monte_carlo"] = Since(t0);
+      // The worst trial again, filmed, for the operator.
+      if (options.video.enabled && rep.monte_carlo.worst_trial >= 0) {
+        t0 = Clock::now();
+        TempFolder film("twinpick-worst");
+        std::filesystem::create_directories(film.path + "/keyframes");
+        RunRecorder recorder(m, options.video, film.path + "/worst.mp4", film.path + "/keyframes");
+        const auto& worst = rep.monte_carlo.trials[static_cast<size_t>(rep.monte_carlo.worst_trial)];
+        twin::ExecutePerturbed(m, idx, input.plan.planned, JudgeTaskFor(scene, rep.target_object), worst.perturbation,
+                               [&recorder](const mjData& d) { recorder.AddFrame(d); }, 1.0 / options.video.fps);
+        recorder.Finish();
+        rep.monte_carlo_worst_mp4 = ReadBytes(film.path + "/worst.mp4");
+        rep.timings_s["monte_carlo_worst_video"] = Since(t0);
+      }
     }
   }
 

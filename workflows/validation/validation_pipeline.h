@@ -60,6 +60,7 @@ struct ValidationReport {
   // Monte Carlo (when it ran: the nominal physics ran and options.run_monte_carlo).
   bool monte_carlo_ran = false;
   MonteCarloReport monte_carlo;
+  std::string monte_carlo_worst_mp4;  // video of the worst trial (video.enabled and a trial failed)
 };
 
 // Throws twinpick::InputError only for bad options; a plan that fails is a report with approved = false.

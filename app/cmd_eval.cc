@@ -56,6 +56,15 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
                   "object catalog JSON (its \"eval\" objects make the scenes) or a folder of meshes with <stem>.json "
                   "descriptors (default: the shipped held-out set), e.g. assets/objects/wide/catalog.json or "
                   "assets/objects/ycb_shared.json");
+  cmd->add_option("--validate-trials", config->validate_trials,
+                  "diffusion / baseline: validate each candidate plan with N perturbed runs in the perceived twin of the "
+                  "capture before executing it, [0, 10000] (0 = off; docs/validation.md)")
+      ->capture_default_str();
+  cmd->add_option("--validate-min-success", config->validate_min_success,
+                  "--validate-trials: the 95 % lower bound a plan needs, [0, 1]")
+      ->capture_default_str();
+  cmd->add_option("--max-validations", config->validate_max_plans, "--validate-trials: plans validated per trial, [1, 64]")
+      ->capture_default_str();
   cmd->add_option("--merge", *merge, "join these evaluation folders into --out instead of running")->expected(1, -1);
   auto allow_mismatch = std::make_shared<bool>(false);
   cmd->add_flag("--allow-provenance-mismatch", *allow_mismatch,

@@ -12,6 +12,7 @@
 #include "twin/object_catalog.h"
 #include "twin/render/frame_io.h"
 #include "twin/trajectory_log_io.h"
+#include "twin/uncertainty_model.h"
 
 namespace twinpick::app {
 namespace {
@@ -21,6 +22,8 @@ struct PlanFlags {
   int scenario = 1;
   std::uint64_t seed = 0;
   int threads = 0;  // candidate threads of the diffusion planner (0 = all cores)
+  PlanValidationOptions validation;  // --validate (with --frames)
+  std::string uncertainty;
 };
 
 }  // namespace
@@ -47,14 +50,30 @@ void RegisterPlanCommand(CLI::App& app, int& exit_code) {
                   "diffusion planner: threads for the candidates, 0 = all cores (the plan is the same for any count)")
       ->capture_default_str();
   cmd->add_option("--out", flags->out, "plan file to write")->required();
+  cmd->add_flag("--validate", flags->validation.enabled,
+                "with --frames: return the first candidate plan that passes a Monte Carlo in the perceived twin (docs/validation.md)");
+  cmd->add_option("--validate-trials", flags->validation.monte_carlo.trials, "--validate: perturbed runs per candidate plan, [1, 10000]")
+      ->capture_default_str();
+  cmd->add_option("--min-success", flags->validation.monte_carlo.min_success,
+                  "--validate: the 95 % lower bound a candidate needs, [0, 1]")
+      ->capture_default_str();
+  cmd->add_option("--max-validations", flags->validation.max_candidates, "--validate: candidate plans validated at most, [1, 64]")
+      ->capture_default_str();
+  cmd->add_option("--uncertainty", flags->uncertainty, "--validate: the cell's uncertainty JSON (default: documented defaults)");
   cmd->callback([flags, &exit_code]() {
     ScenePlan plan;
     if (!flags->frames.empty()) {
       if (!flags->scene.empty()) throw twinpick::InputError("--frames", "frames", "give --frames or --scene, not both");
       std::cerr << "twinpick plan: planner " << flags->planner << " from frames " << flags->frames << ", scenario "
                 << flags->scenario << " cell\n";
-      plan = PlanFromFrames(flags->planner, flags->scenario, flags->frames, flags->threads);
+      if (!flags->uncertainty.empty()) {
+        flags->validation.monte_carlo.uncertainty = twin::LoadUncertaintyModel(flags->uncertainty);
+        flags->validation.monte_carlo.uncertainty_source = flags->uncertainty;
+      }
+      plan = PlanFromFrames(flags->planner, flags->scenario, flags->frames, flags->threads, flags->validation, &std::cerr);
     } else {
+      if (flags->validation.enabled)
+        throw twinpick::InputError("--validate", "validate", "validates in the perceived twin of a frames folder: give --frames");
       twin::Scene scene;
       if (!flags->scene.empty()) {
         scene = twin::LoadSettledSceneJson(flags->scene, twin::MjcfDir());

@@ -53,6 +53,10 @@ struct LogMetadata {
   // What the planner planned against (issue 10): "ground truth (oracle)" / "ground truth
   // (scripted)", or "sensors: depth <model>, pose error ..." for the perception planners.
   std::string world;
+  // How the plan was validated before it was returned (issue 14, `plan --validate`): one line,
+  // e.g. "perceived twin, 10 perturbed runs: 10/10, P >= 72.2 % (candidate 2; 1 turned down)";
+  // "" when it was not.
+  std::string validation;
   std::map<std::string, double> timings_s;  // named stage timings
 };
 

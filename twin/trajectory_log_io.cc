@@ -57,7 +57,7 @@ class JsonWriter {
 json MetaToJson(const LogMetadata& m, const JsonWriter& w) {
   json timings = json::object();
   for (const auto& [name, secs] : m.timings_s) timings[name] = w.Num(secs, "meta.timings_s", name.c_str());
-  return json{{"run_id", m.run_id},
+  json j{{"run_id", m.run_id},
               {"created_utc", m.created_utc},
               {"model_hash", m.model_hash},
               {"seed", m.seed},
@@ -68,6 +68,8 @@ json MetaToJson(const LogMetadata& m, const JsonWriter& w) {
               {"target_object", m.target_object},
               {"world", m.world},
               {"timings_s", timings}};
+  if (!m.validation.empty()) j["validation"] = m.validation;  // optional (issue 14)
+  return j;
 }
 
 json PlannedToJson(const JointTrajectory& plan, const JsonWriter& w) {
@@ -284,7 +286,7 @@ LogMetadata MetaFromJson(const json& v, const JsonReader& r) {
   const std::string p = "meta";
   r.RequireObject(v, p);
   r.OnlyKeys(v, {"run_id", "created_utc", "model_hash", "seed", "scenario", "scene_file", "planner",
-                 "planner_version", "target_object", "world", "timings_s"}, p);
+                 "planner_version", "target_object", "world", "validation", "timings_s"}, p);
   LogMetadata m;
   m.run_id = r.String(r.Req(v, "run_id", p), "meta.run_id");
   m.created_utc = r.String(r.Req(v, "created_utc", p), "meta.created_utc");
@@ -297,6 +299,7 @@ LogMetadata MetaFromJson(const json& v, const JsonReader& r) {
   m.target_object = r.Int(r.Req(v, "target_object", p), "meta.target_object", 0);
   // Optional (issue 10; older logs lack it).
   if (v.contains("world")) m.world = r.String(v.at("world"), "meta.world");
+  if (v.contains("validation")) m.validation = r.String(v.at("validation"), "meta.validation");
   const json& timings = r.Req(v, "timings_s", p);
   r.RequireObject(timings, "meta.timings_s");
   for (auto it = timings.begin(); it != timings.end(); ++it)

@@ -217,6 +217,14 @@ PickPlaceResult BaselinePlanner::Plan(const PickPlaceRequest& request) const {
         last_message = "motion (" + motion.failed_stage + "): " + motion.message;
         continue;
       }
+      // Validate before returning: a complete plan the caller turns down makes way for the next.
+      std::string why;
+      if (request.accept_plan && !request.accept_plan(motion.trajectory, &why)) {
+        ++result.validation_rejections;
+        last_failure = FailureClass::kValidation;
+        last_message = "validation: " + why;
+        continue;
+      }
       result.ok = true;
       result.plan = motion.trajectory;
       result.chosen = c;

@@ -209,6 +209,14 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
         outcome.message = "motion (" + motion.failed_stage + "): " + motion.message;
         continue;
       }
+      // Validate before returning: a complete plan the caller turns down makes way for the next.
+      std::string why;
+      if (request.accept_plan && !request.accept_plan(motion.trajectory, &why)) {
+        ++result.validation_rejections;
+        outcome.motion_failure = FailureClass::kValidation;
+        outcome.message = "validation: " + why;
+        continue;
+      }
       result.ok = true;
       result.plan = motion.trajectory;
       result.chosen = survivors[i];

@@ -21,6 +21,7 @@ const char* ToString(FailureClass failure) {
     case FailureClass::kIk: return "IK";
     case FailureClass::kTrajectory: return "trajectory";
     case FailureClass::kPrm: return "PRM";
+    case FailureClass::kValidation: return "validation";
   }
   return "?";
 }

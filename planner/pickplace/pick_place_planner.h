@@ -115,10 +115,14 @@ struct PickPlaceRequest {
   // Optional precomputed detector volumes (tests with hand-made volumes; the pipeline leaves
   // it null and the planner calls GraspNetworks::Detect).
   const learning::DetectorVolumes* volumes = nullptr;
+  // Validate before returning (issue 14, `plan --validate`): when set, a candidate whose motion
+  // is complete is returned only if accept_plan(trajectory, &why) says yes; otherwise the next
+  // survivor is tried (and the failure, when none is accepted, is kValidation with the last why).
+  std::function<bool(const twinpick::JointTrajectory& plan, std::string* why)> accept_plan;
 };
 
 // Failure classes of the planning stage (drop, tipped, ... come from the twin's judge).
-enum class FailureClass { kNone, kNoCandidate, kInvalidGrasp, kIk, kTrajectory, kPrm };
+enum class FailureClass { kNone, kNoCandidate, kInvalidGrasp, kIk, kTrajectory, kPrm, kValidation };
 const char* ToString(FailureClass failure);
 
 // One candidate pick-and-place (six configurations solved together) and its scores.
@@ -149,6 +153,7 @@ struct PickPlaceResult {
   int grs_bin_used = -1;
   int denoising_qp_solves = 0;             // diffusion: coupled QPs of the reverse process and polish
   int denoising_steps = 0;                 // diffusion: reverse + polish steps over all candidates
+  int validation_rejections = 0;           // complete plans accept_plan turned down
 };
 
 // The shared interface.

@@ -111,7 +111,7 @@ void FillPlanFigures(const ScenePlan& plan, TrialRecord* t) {
 const std::vector<std::string>& FailureClasses() {
   static const std::vector<std::string> classes = {"no candidate", "invalid grasp", "IK",          "trajectory",
                                                    "PRM",          "drop",          "tipped",      "not on rack",
-                                                   "off target",   "not released",  "robot contact", "other"};
+                                                   "off target",   "not released",  "robot contact", "validation", "other"};
   return classes;
 }
 

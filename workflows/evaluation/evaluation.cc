@@ -103,6 +103,11 @@ PlanSceneOptions EvalPlanOptions(const EvaluationConfig& config) {
   options.sensors.pose_error = twin::ParsePoseErrorModel(config.pose_error);
   options.sensors.seed = config.seed;
   options.planner.threads = config.threads;
+  options.validation.enabled = config.validate_trials > 0;
+  options.validation.monte_carlo.trials = std::max(1, config.validate_trials);
+  options.validation.monte_carlo.min_success = config.validate_min_success;
+  options.validation.monte_carlo.seed = config.seed;
+  options.validation.max_candidates = config.validate_max_plans;
   return options;
 }
 
@@ -158,6 +163,11 @@ void EvaluationConfig::Validate() const {
   }
   render::DepthNoiseByName(depth_noise);
   twin::ParsePoseErrorModel(pose_error);
+  if (validate_trials != 0) {
+    if (planner != "diffusion" && planner != "baseline")
+      throw twinpick::InputError("--validate-trials", "planner", "validates the perception planners' plans (diffusion, baseline), got " + planner);
+    EvalPlanOptions(*this).validation.Validate();
+  }
   if (preplace_refine && record)
     throw twinpick::InputError("--preplace-refine", "record", "cannot be combined with --record (no video of a split execution)");
   if (!catalog.empty() && twin::LoadObjectsArgument(catalog).eval.empty())
@@ -174,6 +184,8 @@ nlohmann::json EvaluationConfig::GroupIdentity() const {
           {"pose_error", pose_error}};
   // Only when set, so checkpoints of the shipped objects keep their identity.
   if (!catalog.empty()) j["catalog"] = catalog;
+  if (validate_trials > 0)
+    j["validate"] = {{"trials", validate_trials}, {"min_success", validate_min_success}, {"max_plans", validate_max_plans}};
   return j;
 }
 
@@ -205,6 +217,7 @@ std::string EvaluationConfig::Label() const {
   if (no_bin_conditioning) s += ", no bin conditioning";
   if (!weights.empty()) s += ", weights " + fs::path(weights).filename().string();
   if (preplace_refine) s += ", pre-place refinement";
+  if (validate_trials > 0) s += ", validated before execution (" + std::to_string(validate_trials) + " runs)";
   if (!catalog.empty()) s += ", objects " + fs::path(catalog).filename().string();
   if (planner == "oracle" || planner == "scripted")
     s += ", ground truth";
@@ -231,6 +244,9 @@ std::string EvaluationConfig::Command() const {
   if (!depth_noise.empty() && depth_noise != "kinect") c << " --depth-noise " << depth_noise;
   if (!pose_error.empty() && pose_error != "default") c << " --pose-error " << pose_error;
   if (!catalog.empty()) c << " --objects " << catalog;
+  if (validate_trials > 0)
+    c << " --validate-trials " << validate_trials << " --validate-min-success " << validate_min_success << " --max-validations "
+      << validate_max_plans;
   return c.str();
 }
 
@@ -254,6 +270,11 @@ EvaluationConfig ConfigFromJson(const nlohmann::json& j, const std::string& sour
     c.depth_noise = j.value("depth_noise", std::string());
     c.pose_error = j.value("pose_error", std::string());
     c.catalog = j.value("catalog", std::string());
+    if (j.contains("validate")) {
+      c.validate_trials = j.at("validate").at("trials").get<int>();
+      c.validate_min_success = j.at("validate").at("min_success").get<double>();
+      c.validate_max_plans = j.at("validate").at("max_plans").get<int>();
+    }
     if (j.contains("shard")) ParseShard(j.at("shard").get<std::string>(), &c);
   } catch (const twinpick::InputError&) {
     throw;

@@ -41,6 +41,12 @@ struct EvaluationConfig {
   // The objects the scenes are made of: "" = the shipped catalog; else an object catalog file
   // (docs/objects_and_scenes.md), its "eval" list (e.g. assets/objects/ycb_shared.json).
   std::string catalog;
+  // Validate before execute (issue 14; diffusion / baseline): each complete candidate plan runs
+  // validate_trials times in the perceived twin of the trial's capture; the first with the 95 %
+  // lower bound >= validate_min_success is executed (0 = off).
+  int validate_trials = 0;
+  double validate_min_success = 0.6;
+  int validate_max_plans = 4;
 
   void Validate() const;          // throws twinpick::InputError naming the flag and the allowed range
   bool OwnsScene(int k) const { return k % shard_count == shard_index; }

@@ -1,6 +1,8 @@
 #include "workflows/evaluation/scene_planning.h"
 
 #include <algorithm>
+#include <sstream>
+#include <iomanip>
 #include <chrono>
 #include <filesystem>
 #include <map>
@@ -9,6 +11,8 @@
 
 #include "workflows/validation/perception_frame.h"
 #include "workflows/validation/sensor_capture.h"
+#include "workflows/validation/temp_folder.h"
+#include "workflows/validation/perceived_twin.h"
 #include "planner/learning/grasp_networks.h"
 #include "planner/pickplace/oracle_planner.h"
 #include "planner/scripted/scripted_pick_place.h"
@@ -21,6 +25,42 @@
 #include "twin/render/offscreen_renderer.h"
 
 namespace twinpick::workflows {
+namespace {
+
+// Validate before returning: each complete candidate plan is run in the perceived twin; the
+// first whose P(success) lower bound reaches min_success is accepted (at most max_candidates tried).
+struct CandidateValidator {
+  const PlanValidationOptions& options;
+  const PerceivedTwin& twin;
+  std::ostream& log;
+  int validated = 0;
+  std::string accepted;
+  bool operator()(const twinpick::JointTrajectory& plan, std::string* why) {
+    if (validated >= options.max_candidates) {
+      *why = "validation budget spent (" + std::to_string(options.max_candidates) + " plans)";
+      return false;
+    }
+    ++validated;
+    std::ostringstream sink;
+    const MonteCarloReport mc = RunMonteCarlo(twin.scene, plan, twin.scene.target_object, options.monte_carlo, sink);
+    std::ostringstream line;
+    line << mc.successes << "/" << mc.options.trials << " perturbed runs in the perceived twin, P lower bound " << std::fixed
+         << std::setprecision(1) << 100.0 * mc.interval_lo << " % (needed " << 100.0 * mc.options.min_success << " %)";
+    log << "  validate candidate plan " << validated << ": " << line.str() << (mc.approved ? ": accepted" : ": turned down") << "\n";
+    if (mc.approved) accepted = line.str();
+    *why = line.str();
+    return mc.approved;
+  }
+  // The plan's meta.validation line.
+  std::string Summary(bool ok, int rejections, const std::string& where) const {
+    return ok ? "perceived twin of " + where + ": plan " + std::to_string(validated) + " validated, " + accepted + "; " +
+                    std::to_string(rejections) + " turned down before it"
+              : "perceived twin of " + where + ": none of " + std::to_string(validated) + " plans passed";
+  }
+};
+
+}  // namespace
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -155,9 +195,28 @@ ScenePlan PlanScene(const std::string& planner, const twin::Scene& scene, const 
     SensorCapture capture = CaptureSensors(renderer, *model, *data, scene, scene.target_object, options.sensors);
     const double perception_s = Since(t0);
     meta.timings_s["perception"] = perception_s;
-    const planner::pickplace::PickPlaceRequest request =
+    planner::pickplace::PickPlaceRequest request =
         MakeSensorRequest(capture.frames, capture.target, cell, networks.get(), options.planner);
+    // Validate before returning: the perceived twin of this very capture.
+    std::unique_ptr<TempFolder> meshes;
+    std::unique_ptr<PerceivedTwin> perceived;
+    std::unique_ptr<CandidateValidator> validator;
+    std::ostringstream quiet;
+    if (options.validation.enabled) {
+      t0 = Clock::now();
+      render::TargetSpec spec;
+      spec.mask_label = capture.target_label;
+      spec.X_WO = capture.target.X_WO;
+      spec.upright_axis_O = capture.target.upright_axis_O;
+      meshes = std::make_unique<TempFolder>("twinpick-perceived");
+      perceived = std::make_unique<PerceivedTwin>(
+          BuildPerceivedTwinFromFrame(capture.labelled_frame, spec, cell, meshes->path, "the cam_pick capture"));
+      validator = std::make_unique<CandidateValidator>(CandidateValidator{options.validation, *perceived, quiet});
+      request.accept_plan = [&validator](const twinpick::JointTrajectory& plan, std::string* why) { return (*validator)(plan, why); };
+      meta.timings_s["perceived_twin"] = Since(t0);
+    }
     const auto r = planner::pickplace::MakePickPlacePlanner(planner)->Plan(request);
+    if (validator) meta.validation = validator->Summary(r.ok, r.validation_rejections, "the cam_pick capture");
     FillFromPlannerResult(r, &out);
     out.frames = std::move(capture.frames);
     out.target = capture.target;
@@ -167,7 +226,18 @@ ScenePlan PlanScene(const std::string& planner, const twin::Scene& scene, const 
 }
 
 // Plan from a frames folder (docs/frames_format.md): no scene, no ground truth.
-ScenePlan PlanFromFrames(const std::string& planner_name, int scenario, const std::string& frames_dir, int threads) {
+void PlanValidationOptions::Validate() const {
+  if (!enabled) return;
+  if (monte_carlo.trials < 1 || monte_carlo.trials > 10000)
+    throw twinpick::InputError("--validate-trials", "validate_trials", "must be in [1, 10000]");
+  if (max_candidates < 1 || max_candidates > 64)
+    throw twinpick::InputError("--max-validations", "max_validations", "must be in [1, 64]");
+  monte_carlo.Validate();
+}
+
+ScenePlan PlanFromFrames(const std::string& planner_name, int scenario, const std::string& frames_dir, int threads,
+                         const PlanValidationOptions& validation, std::ostream* progress) {
+  validation.Validate();
   if (planner_name != "diffusion" && planner_name != "baseline")
     throw twinpick::InputError("--planner", "planner",
                            "--frames plans with a perception planner (diffusion or baseline); '" + planner_name +
@@ -188,7 +258,18 @@ ScenePlan PlanFromFrames(const std::string& planner_name, int scenario, const st
   const twin::StaticCell& cell = CachedStaticCell(scenario);
   std::vector<planner::perception::DepthImage> frames = {TargetOnlyImage(frame, target.mask_label)};
   planner::pickplace::TargetPoseEstimate estimate{target.X_WO, target.upright_axis_O};
-  const auto request = MakeSensorRequest(frames, estimate, cell, networks.get(), options.planner);
+  auto request = MakeSensorRequest(frames, estimate, cell, networks.get(), options.planner);
+  // Validate before returning: the perceived twin of the same frames, built once.
+  std::unique_ptr<TempFolder> meshes;
+  std::unique_ptr<PerceivedTwin> perceived;
+  std::unique_ptr<CandidateValidator> validator;
+  std::ostringstream quiet;
+  if (validation.enabled) {
+    meshes = std::make_unique<TempFolder>("twinpick-perceived");
+    perceived = std::make_unique<PerceivedTwin>(BuildPerceivedTwin(frames_dir, scenario, meshes->path));
+    validator = std::make_unique<CandidateValidator>(CandidateValidator{validation, *perceived, progress ? *progress : quiet});
+    request.accept_plan = [&validator](const twinpick::JointTrajectory& plan, std::string* why) { return (*validator)(plan, why); };
+  }
   const auto r = planner::pickplace::MakePickPlacePlanner(planner_name)->Plan(request);
   // The plan file: no scene model is known (model_hash empty; replay it with --scene).
   twin::LogMetadata& meta = out.plan.meta;
@@ -198,6 +279,7 @@ ScenePlan PlanFromFrames(const std::string& planner_name, int scenario, const st
   meta.target_object = static_cast<int>(target.mask_label) - 1;
   meta.world = "sensors: frames " + frames_dir;
   meta.timings_s["networks_load"] = load_s;
+  if (validator) meta.validation = validator->Summary(r.ok, r.validation_rejections, frames_dir);
   FillFromPlannerResult(r, &out);
   return out;
 }

@@ -7,10 +7,12 @@
 // (app/sensor_capture.h), and hands the planner only that plus the static cell; the networks are
 // loaded once per process (cache).
 #include <cstdint>
+#include <ostream>
 #include <string>
 #include <vector>
 
 #include "planner/diffik/diffik.h"
+#include "workflows/validation/monte_carlo.h"
 #include "workflows/validation/sensor_capture.h"
 #include "planner/pickplace/pick_place_planner.h"
 #include "twin/scene.h"
@@ -46,6 +48,22 @@ struct ScenePlan {
   planner::pickplace::TargetPoseEstimate target;
 };
 
+// Validate before returning (issue 14, `plan --validate`): each complete candidate plan is run
+// in the perceived twin of the frames (workflows/validation/perceived_twin.h) under the cell's
+// uncertainty; the first whose success probability's 95 % lower bound reaches min_success is
+// returned, the others make way for the next survivor.
+struct PlanValidationOptions {
+  bool enabled = false;
+  MonteCarloOptions monte_carlo = [] {
+    MonteCarloOptions o;
+    o.trials = 10;        // 10/10 -> lower bound 72.2 %
+    o.min_success = 0.6;  // 9/10 passes, 8/10 does not
+    return o;
+  }();
+  int max_candidates = 4;  // complete plans validated at most, [1, 64]
+  void Validate() const;   // InputError naming --validate-trials / --min-success / --max-validations
+};
+
 // Options of the perception planners (the ground-truth planners ignore them).
 struct PlanSceneOptions {
   planner::pickplace::PlannerOptions planner;  // place target, ablations, batch, ...
@@ -59,6 +77,9 @@ struct PlanSceneOptions {
   int render_width_px = 640;   // cam_pick render size (640 x 480 gives the VGN f = 540 px)
   int render_height_px = 480;
   SensorSettings sensors;      // depth noise and pose error (default: none, the exact render)
+  // Validate before returning (eval --validate-trials): candidates run in the perceived twin of
+  // the captured frame; the returned plan's meta.validation says how.
+  PlanValidationOptions validation;
 };
 
 // The sensors-only request for a captured frame set (frames, target label 1, pose estimate) in
@@ -87,9 +108,12 @@ std::shared_ptr<const planner::learning::GraspNetworks> LoadPlannerNetworks(cons
 ScenePlan PlanScene(const std::string& planner, const twin::Scene& scene);
 ScenePlan PlanScene(const std::string& planner, const twin::Scene& scene, const PlanSceneOptions& options);
 
+
 // Plans from a frames folder alone (docs/frames_format.md: depth, camera, target mask and pose
 // estimate) in the given scenario's static cell, with a perception planner ("diffusion" or
 // "baseline"); no scene, no ground truth. InputError naming the file / flag for bad input.
-ScenePlan PlanFromFrames(const std::string& planner_name, int scenario, const std::string& frames_dir, int threads);
+// With validation.enabled the plan's meta.validation says how it was validated.
+ScenePlan PlanFromFrames(const std::string& planner_name, int scenario, const std::string& frames_dir, int threads,
+                         const PlanValidationOptions& validation = {}, std::ostream* progress = nullptr);
 
 }  // namespace twinpick::workflows

@@ -15,8 +15,6 @@
 #include "twin/mesh_build.h"
 #include "twin/mesh_io.h"
 #include "twin/render/camera_model.h"
-#include "twin/render/frame_io.h"
-#include "twin/static_cell.h"
 
 namespace twinpick::workflows {
 namespace {
@@ -90,6 +88,14 @@ PerceivedTwin BuildPerceivedTwin(const std::string& frames_dir, int scenario, co
   const render::SensorFrame frame = render::ReadSensorFrameFiles(frames_dir, target.camera);
   render::CheckTargetVisible(frame, target, frames_dir);
   const twin::StaticCell cell = twin::MakeStaticCell(scenario, twin::MjcfDir());
+  return BuildPerceivedTwinFromFrame(frame, target, cell, mesh_dir, frames_dir, options);
+}
+
+PerceivedTwin BuildPerceivedTwinFromFrame(const render::SensorFrame& frame, const render::TargetSpec& target,
+                                          const twin::StaticCell& cell, const std::string& mesh_dir,
+                                          const std::string& frames_dir, const PerceivedTwinOptions& options) {
+  options.Validate();
+  const int scenario = cell.scenario;
   fs::create_directories(mesh_dir);
 
   PerceivedTwin out;

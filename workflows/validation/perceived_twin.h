@@ -9,7 +9,10 @@
 #include <string>
 #include <vector>
 
+#include "twin/render/frame_io.h"
+#include "twin/render/sensor_frame.h"
 #include "twin/scene.h"
+#include "twin/static_cell.h"
 #include "workflows/validation/plan_input.h"
 
 namespace twinpick::workflows {
@@ -36,6 +39,12 @@ struct PerceivedTwin {
 // with too few points, or a degenerate target hull.
 PerceivedTwin BuildPerceivedTwin(const std::string& frames_dir, int scenario, const std::string& mesh_dir,
                                  const PerceivedTwinOptions& options = {});
+
+// The same from a frame in memory (the noisy, labelled frame a capture holds) and the target's
+// label and pose estimate, for the static cell of scene layout `cell`.
+PerceivedTwin BuildPerceivedTwinFromFrame(const render::SensorFrame& frame, const render::TargetSpec& target,
+                                          const twin::StaticCell& cell, const std::string& mesh_dir,
+                                          const std::string& source, const PerceivedTwinOptions& options = {});
 
 // The plan as validated in a perceived twin: its model hash cleared (the perceived twin is never
 // the plan's own model: it is checked by geometry and physics) and its target the perceived

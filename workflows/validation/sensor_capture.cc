@@ -50,6 +50,10 @@ SensorCapture CaptureSensors(render::OffscreenRenderer& renderer, const mjModel&
                       .toRotationMatrix();
   out.target.X_WO = twin::EstimatePose(X_WO, settings.pose_error, seed);
   out.target.upright_axis_O = scene.objects[static_cast<size_t>(target_index)].descriptor.upright_axis_O;
+  frame.objects.clear();  // ground-truth poses stay in the twin
+  frame.rgb = cv::Mat();
+  out.labelled_frame = std::move(frame);
+  out.target_label = static_cast<std::uint16_t>(target_index + 1);
   return out;
 }
 

@@ -31,6 +31,10 @@ struct SensorSettings {
 struct SensorCapture {
   std::vector<planner::perception::DepthImage> frames;  // cam_pick; mask 1 = target, 0 = other
   planner::pickplace::TargetPoseEstimate target;
+  // The same noisy cam_pick frame with every object's label (an instance segmentation, as a
+  // frames folder holds it; for the perceived twin) and the target's label in it.
+  render::SensorFrame labelled_frame;
+  std::uint16_t target_label = 1;
 };
 
 // Captures object target_index of scene (its descriptor gives the estimator's upright axis) in

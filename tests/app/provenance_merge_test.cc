@@ -24,11 +24,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string ReadText(const fs::path& p) {
-  std::ifstream in(p);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
 fs::path FreshDir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("twinpick_prov_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
@@ -113,7 +108,7 @@ TEST(EvalMerge, RefusesAnotherBuildUnlessAllowedAndSaysSo) {
   EXPECT_TRUE(groups[0].complete);
   ASSERT_EQ(groups[0].provenance_differences.size(), 1u);
   workflows::WriteMergedResults((root / "merged").string(), groups);
-  const std::string md = ReadText(root / "merged" / "results.md");
+  const std::string md = testing::ReadText(root / "merged" / "results.md");
   EXPECT_NE(md.find("Provenance differs"), std::string::npos) << md;
   EXPECT_NE(md.find("Provenance: twinpick"), std::string::npos) << md;
   // Only the host differs: merged without a word.
@@ -159,15 +154,15 @@ TEST(GraspEvalMerge, ShardsMergeToTheSingleRunsTable) {
   const auto merge = testing::RunTwinpick("grasp-eval --merge " + (root / "shard0").string() + " " + (root / "shard1").string() +
                                           " --out " + (root / "merged").string());
   ASSERT_EQ(merge.exit_code, 0) << merge.output;
-  const nlohmann::json a = nlohmann::json::parse(ReadText(root / "merged" / "results.json"));
-  const nlohmann::json b = nlohmann::json::parse(ReadText(root / "single" / "results.json"));
+  const nlohmann::json a = nlohmann::json::parse(testing::ReadText(root / "merged" / "results.json"));
+  const nlohmann::json b = nlohmann::json::parse(testing::ReadText(root / "single" / "results.json"));
   EXPECT_TRUE(a.at("complete").get<bool>());
   ASSERT_EQ(a.at("trials").size(), 3u);
   for (size_t i = 0; i < 3; ++i)
     for (const char* key : {"scene_index", "target_name", "outcome", "has_grasp"})
       EXPECT_EQ(a["trials"][i].at(key), b["trials"][i].at(key)) << i << " " << key;
   EXPECT_EQ(a.at("summary").at("successes"), b.at("summary").at("successes"));
-  EXPECT_NE(ReadText(root / "merged" / "results.md").find("95 % interval"), std::string::npos);
+  EXPECT_NE(testing::ReadText(root / "merged" / "results.md").find("95 % interval"), std::string::npos);
   // A shard of another configuration is refused, naming the field.
   const auto other = testing::RunTwinpick("grasp-eval --detector ff --scenes 3 --seed 22 --untrained-seed 3 --shard 1/2 --out " +
                                           (root / "other").string());

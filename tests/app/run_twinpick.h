@@ -4,6 +4,9 @@
 
 #include <array>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 namespace twinpick::testing {
@@ -12,6 +15,12 @@ struct RunResult {
   int exit_code = -1;
   std::string output;  // stdout + stderr
 };
+
+// A whole text file ("" when it cannot be read).
+inline std::string ReadText(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
 
 // Run a shell command line; exit code and stdout + stderr.
 inline RunResult RunShell(const std::string& command) {

@@ -24,11 +24,6 @@ namespace fs = std::filesystem;
 using testing::RunResult;
 using testing::RunShell;
 
-std::string ReadText(const fs::path& p) {
-  std::ifstream in(p);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
 int CountLines(const fs::path& p) {
   std::ifstream in(p);
   int n = 0;
@@ -82,7 +77,7 @@ TEST_F(SlurmSweepTest, ArrayWithARequeuedTaskMergesToTheSingleProcessRun) {
   const RunResult submit = Slurm(std::string(TWINPICK_TWINPICK_EXE) + " submit --shards 4 --out " + sweep.string() +
                                  " --cpus-per-task 1 --mem 2G --time 00:20:00 -- eval " + kEvalFlags);
   ASSERT_EQ(submit.exit_code, 0) << submit.output;
-  const nlohmann::json jobs = nlohmann::json::parse(ReadText(sweep / "slurm" / "jobs.json"));
+  const nlohmann::json jobs = nlohmann::json::parse(testing::ReadText(sweep / "slurm" / "jobs.json"));
   const std::string array = jobs.at("array_job"), merge = jobs.at("merge_job");
 
   // Kill task 0 mid-run: once its checkpoint holds a trial (header + 1 line), requeue it.
@@ -90,7 +85,7 @@ TEST_F(SlurmSweepTest, ArrayWithARequeuedTaskMergesToTheSingleProcessRun) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(8);
   while (CountLines(checkpoint0) < 2) {
     ASSERT_LT(std::chrono::steady_clock::now(), deadline) << "shard 0 wrote no trial; log:\n"
-                                                          << ReadText(sweep / "slurm" / "logs" / "shard_0.log");
+                                                          << testing::ReadText(sweep / "slurm" / "logs" / "shard_0.log");
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
   }
   const int trials_before_kill = CountLines(checkpoint0) - 1;
@@ -104,13 +99,13 @@ TEST_F(SlurmSweepTest, ArrayWithARequeuedTaskMergesToTheSingleProcessRun) {
   std::string state;
   while ((state = JobState(merge)) != "COMPLETED") {
     ASSERT_TRUE(state == "PENDING" || state == "RUNNING" || state == "CONFIGURING")
-        << "merge job " << merge << " is " << state << "; merge log:\n" << ReadText(sweep / "slurm" / "logs" / "merge.log");
+        << "merge job " << merge << " is " << state << "; merge log:\n" << testing::ReadText(sweep / "slurm" / "logs" / "merge.log");
     ASSERT_LT(std::chrono::steady_clock::now(), deadline + std::chrono::minutes(4)) << "the sweep did not finish";
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
   }
 
   // Task 0 ran twice and its second run resumed the trials of the first.
-  const std::string log0 = ReadText(sweep / "slurm" / "logs" / "shard_0.log");
+  const std::string log0 = testing::ReadText(sweep / "slurm" / "logs" / "shard_0.log");
   EXPECT_NE(log0.find("restart 0"), std::string::npos) << log0;
   EXPECT_NE(log0.find("restart 1"), std::string::npos) << log0;
   std::smatch resumed;
@@ -123,8 +118,8 @@ TEST_F(SlurmSweepTest, ArrayWithARequeuedTaskMergesToTheSingleProcessRun) {
   ASSERT_EQ(one.exit_code, 0) << one.output;
 
   // Merged = single: every trial's scene, target and outcome, and the summary counts.
-  const nlohmann::json merged = nlohmann::json::parse(ReadText(sweep / "merged" / "results.json"));
-  const nlohmann::json alone = nlohmann::json::parse(ReadText(single / "results.json"));
+  const nlohmann::json merged = nlohmann::json::parse(testing::ReadText(sweep / "merged" / "results.json"));
+  const nlohmann::json alone = nlohmann::json::parse(testing::ReadText(single / "results.json"));
   ASSERT_EQ(merged.at("groups").size(), 1u);
   const nlohmann::json& group = merged.at("groups")[0];
   EXPECT_TRUE(group.at("complete").get<bool>());
@@ -139,7 +134,7 @@ TEST_F(SlurmSweepTest, ArrayWithARequeuedTaskMergesToTheSingleProcessRun) {
     EXPECT_EQ(group.at("summary").at(key), alone.at("summary").at(key)) << key;
   // Both record where they came from.
   EXPECT_EQ(group.at("provenance").at("git_commit"), alone.at("provenance").at("git_commit"));
-  EXPECT_NE(ReadText(sweep / "merged" / "results.md").find("SR 95 % interval"), std::string::npos);
+  EXPECT_NE(testing::ReadText(sweep / "merged" / "results.md").find("SR 95 % interval"), std::string::npos);
 }
 
 // The scripts without a cluster: shard flags, requeue on failure, the merge's folders.

@@ -21,11 +21,6 @@ namespace fs = std::filesystem;
 using testing::RunResult;
 using testing::RunShell;
 
-std::string ReadText(const fs::path& p) {
-  std::ifstream in(p);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
 class InstalledCopyTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -83,7 +78,7 @@ TEST_F(InstalledCopyTest, MovedInstallRunsTheDemoAndAnEvalScene) {
                                       "--max-objects 1 --threads 1 --out eval1",
                                       "eval");
   ASSERT_EQ(eval.exit_code, 0) << eval.output;
-  const nlohmann::json results = nlohmann::json::parse(ReadText(root_ / "work" / "eval1" / "results.json"));
+  const nlohmann::json results = nlohmann::json::parse(testing::ReadText(root_ / "work" / "eval1" / "results.json"));
   EXPECT_GE(results.at("summary").at("trials").get<int>(), 1);
   // The weights came from the moved copy, and the provenance says so.
   EXPECT_EQ(results.at("provenance").at("weights").get<std::string>().rfind((root_ / "moved").string(), 0), 0u)

@@ -69,12 +69,7 @@ std::vector<TrialRecord> LoadCheckpoint(const std::string& path, const Evaluatio
                                (header.at("config").contains(diff) ? header.at("config").at(diff).dump() : "(unset)") +
                                ", this command has " + (want.contains(diff) ? want.at(diff).dump() : "(unset)") +
                                "; re-run with the same flags to resume, or use another --out");
-  // The same program and inputs, or the trials would mix results of two builds.
-  const std::string changed = ProvenanceDifference(header.value("provenance", nlohmann::json()), config.Provenance());
-  if (!changed.empty())
-    throw twinpick::InputError(path, "provenance",
-                               "the checkpoint was written by another build or with other inputs (" + changed +
-                                   "); finish it with that build, or use another --out");
+  RequireCheckpointProvenance(header, config.Provenance(), path);
   std::vector<TrialRecord> trials;
   std::string good = line + "\n";
   while (std::getline(in, line)) {

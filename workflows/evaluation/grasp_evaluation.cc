@@ -90,11 +90,7 @@ std::vector<GraspTrialRecord> LoadCheckpoint(const std::string& path, const Gras
                                  ", this run has " + value.dump() + "; use another --out");
     }
   }
-  const std::string changed = ProvenanceDifference(header.value("provenance", nlohmann::json()), config.Provenance());
-  if (!changed.empty())
-    throw twinpick::InputError(path, "provenance",
-                               "the checkpoint was written by another build or with other inputs (" + changed +
-                                   "); finish it with that build, or use another --out");
+  RequireCheckpointProvenance(header, config.Provenance(), path);
   std::vector<GraspTrialRecord> trials;
   std::string kept = line + "\n";
   while (std::getline(in, line)) {

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "common/build_info.h"
+#include "common/input_error.h"
 #include "common/sha256.h"
 #include "twin/object_catalog.h"
 
@@ -87,6 +88,14 @@ std::string ProvenanceDifference(const nlohmann::json& a, const nlohmann::json& 
     if (va != vb) return "provenance." + field + ": " + va.dump() + " vs " + vb.dump();
   }
   return "";
+}
+
+void RequireCheckpointProvenance(const nlohmann::json& header, const nlohmann::json& now, const std::string& path) {
+  const std::string changed = ProvenanceDifference(header.value("provenance", nlohmann::json()), now);
+  if (!changed.empty())
+    throw InputError(path, "provenance",
+                     "the checkpoint was written by another build or with other inputs (" + changed +
+                         "); finish it with that build, or use another --out");
 }
 
 std::string ProvenanceMarkdown(const nlohmann::json& p) {

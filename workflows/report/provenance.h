@@ -30,6 +30,11 @@ const std::vector<std::string>& ProvenanceResultFields();
 // differs and both values (a missing provenance block counts as differing).
 std::string ProvenanceDifference(const nlohmann::json& a, const nlohmann::json& b);
 
+// A checkpoint is resumed only by the same program with the same inputs (or its trials would mix
+// results of two builds): InputError(path, "provenance", ...) naming the field that differs
+// between the checkpoint header's "provenance" and `now`.
+void RequireCheckpointProvenance(const nlohmann::json& header, const nlohmann::json& now, const std::string& path);
+
 // Markdown lines for a results.md ("Provenance: ..." with commit, build, hashes, machine).
 std::string ProvenanceMarkdown(const nlohmann::json& provenance);
 

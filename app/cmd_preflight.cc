@@ -5,7 +5,9 @@
 #include <memory>
 
 #include "app/commands.h"
+#include "workflows/validation/perceived_twin.h"
 #include "workflows/validation/plan_input.h"
+#include "workflows/validation/temp_folder.h"
 #include "workflows/validation/preflight_report.h"
 #include "workflows/evaluation/scene_planning.h"
 #include "workflows/validation/validation_pipeline.h"
@@ -28,7 +30,7 @@ void RegisterPreflightCommand(CLI::App& app, int& exit_code) {
       "banner (id=\"verdict\", data-verdict=approved|rejected), checks, joint and clearance plots (SVG),\n"
       "keyframes, the video, planner statistics. Exit 0: approved, 1: rejected or no plan, 2: bad input.");
   struct Flags {
-    std::string scene, plan, out = "preflight.html", planner = "oracle";
+    std::string scene, plan, frames, out = "preflight.html", planner = "oracle";
     int scenario = 0;
     std::uint64_t seed = 0;
     ValidationOptions options;
@@ -38,6 +40,9 @@ void RegisterPreflightCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--scene", flags->scene, "scene JSON (or give --scenario and --seed)");
   cmd->add_option("--scenario", flags->scenario, "scenario 1..3 of a generated scene (with --seed, instead of --scene)");
   cmd->add_option("--seed", flags->seed, "seed of the generated scene");
+  cmd->add_option("--frames", flags->frames,
+                  "validate --plan in the perceived twin built from this frames folder (with --scenario: the cell's "
+                  "static layout; docs/validation.md)");
   cmd->add_option("--plan", flags->plan, "plan file to validate (trajectory-log JSON or CSV); default: plan now");
   cmd->add_option("--planner", flags->planner, "planner used when no --plan is given (oracle, scripted, diffusion, baseline)")->capture_default_str();
   cmd->add_option("-o,--out", flags->out, "the HTML report to write (atomically)")->capture_default_str();
@@ -80,7 +85,21 @@ void RegisterPreflightCommand(CLI::App& app, int& exit_code) {
     std::unique_ptr<PlanInput> input;
     if (!flags->plan.empty()) input = std::make_unique<PlanInput>(LoadPlanFile(flags->plan));
     twin::Scene scene;
-    if (!flags->scene.empty()) {
+    std::unique_ptr<TempFolder> meshes;
+    std::string world_note;
+    if (!flags->frames.empty()) {
+      // The perceived twin: the cell of --scenario and the objects as the camera saw them.
+      if (!input) throw twinpick::InputError("--frames", "plan", "--frames validates a given plan: add --plan P");
+      if (!flags->scene.empty()) throw twinpick::InputError("--frames", "frames", "give --frames or --scene, not both");
+      if (flags->scenario < 1 || flags->scenario > 3)
+        throw twinpick::InputError("--scenario", "scenario", "--frames needs the cell's static layout: 1, 2 or 3");
+      meshes = std::make_unique<TempFolder>("twinpick-perceived");
+      const PerceivedTwin twin = BuildPerceivedTwin(flags->frames, flags->scenario, meshes->path);
+      *input = ForPerceivedTwin(*input, twin);
+      scene = twin.scene;
+      world_note = "perceived twin from " + flags->frames + " (" + std::to_string(scene.objects.size()) + " object(s))";
+      std::cerr << "twinpick preflight: " << world_note << "\n";
+    } else if (!flags->scene.empty()) {
       scene = twin::LoadSettledSceneJson(flags->scene, twin::MjcfDir());
     } else if (flags->scenario != 0) {
       std::cerr << "twinpick preflight: generating scene (scenario " << flags->scenario << ", seed " << flags->seed << ")\n";
@@ -91,7 +110,9 @@ void RegisterPreflightCommand(CLI::App& app, int& exit_code) {
     }
     PreflightInfo info;
     info.created_utc = twin::UtcNowIso8601();
-    info.title = "twinpick pre-flight: scenario " + std::to_string(scene.scenario) + ", seed " + std::to_string(scene.seed);
+    info.title = world_note.empty() ? "twinpick pre-flight: scenario " + std::to_string(scene.scenario) + ", seed " +
+                                          std::to_string(scene.seed)
+                                    : "twinpick pre-flight in the " + world_note;
     // Plan when no plan is given.
     if (!input) {
       std::cerr << "twinpick preflight: planning with " << flags->planner << "\n";

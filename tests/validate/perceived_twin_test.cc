@@ -64,6 +64,16 @@ TEST_F(PerceivedTwinTest, CliValidatesAFramesPlanWithMonteCarloAndRefusesBadFlag
   std::ifstream in(dir_ + "/report.json");
   const std::string report((std::istreambuf_iterator<char>(in)), {});
   EXPECT_NE(report.find("\"monte_carlo\""), std::string::npos);
+  // The pre-flight report in the perceived twin, with its robustness section.
+  const RunResult pre = RunTwinpick("preflight --plan " + dir_ + "/plan.json --frames " + dir_ + "/frames --scenario 1 --trials 3 " +
+                                    "--width 320 --height 240 --fps 10 -o " + dir_ + "/preflight.html");
+  EXPECT_TRUE(pre.exit_code == 0 || pre.exit_code == 1) << pre.output;
+  const std::string html = testing::ReadText(dir_ + "/preflight.html");
+  EXPECT_NE(html.find("pre-flight in the perceived twin from"), std::string::npos);
+  EXPECT_NE(html.find("id=\"robustness\""), std::string::npos);
+  EXPECT_EQ(RunTwinpick("preflight --frames " + dir_ + "/frames --scenario 1 -o " + dir_ + "/x.html").exit_code, 2);  // no --plan
+  EXPECT_FALSE(fs::exists(dir_ + "/x.html"));
+
   // Bad input: exit 2 naming the flag or the file's field, no report written.
   std::ofstream(dir_ + "/bad_uncertainty.json") << R"({"object_yaw_sigma_deg": 90})";
   for (const auto& [args, what] : std::vector<std::pair<std::string, std::string>>{

@@ -3,27 +3,11 @@
 #include <memory>
 
 #include "app/commands.h"
+#include "workflows/evaluation/evaluation.h"
 #include "workflows/datagen/datagen.h"
 #include "common/input_error.h"
 
 namespace twinpick::app {
-namespace {
-
-// "i/N" -> (i, N); InputError naming --shard otherwise.
-void ParseShard(const std::string& text, int* index, int* count) {
-  const size_t slash = text.find('/');
-  try {
-    if (slash == std::string::npos) throw std::invalid_argument("no slash");
-    size_t used_i = 0, used_n = 0;
-    *index = std::stoi(text.substr(0, slash), &used_i);
-    *count = std::stoi(text.substr(slash + 1), &used_n);
-    if (used_i != slash || used_n != text.size() - slash - 1) throw std::invalid_argument("trailing characters");
-  } catch (const std::exception&) {
-    throw twinpick::InputError("--shard", "shard", "must be i/N (e.g. 0/4), got '" + text + "'");
-  }
-}
-
-}  // namespace
 
 void RegisterDatagenCommand(CLI::App& app, int& exit_code) {
   CLI::App* cmd = app.add_subcommand("datagen", "Generate grasp-learning data (TSDF volumes + grasp labels) from the twin");
@@ -55,7 +39,7 @@ void RegisterDatagenCommand(CLI::App& app, int& exit_code) {
                   "antipodal candidates simulated per object (x 2 modes), 1..256; part of the label cache key")->capture_default_str();
   cmd->callback([flags, &exit_code] {
     DatagenOptions& o = flags->options;
-    ParseShard(flags->shard, &o.shard_index, &o.shard_count);
+    ParseShardText(flags->shard, &o.shard_index, &o.shard_count);
     o.command_line = "twinpick datagen --out " + o.out_dir + " --scenes " + std::to_string(o.num_scenes) +
                      " --seed " + std::to_string(o.seed) + " --label-seed " + std::to_string(o.label_seed) + " --shard " + flags->shard + " --object-set " +
                      o.object_set + (o.objects.empty() ? "" : " --objects " + o.objects) +

@@ -61,12 +61,7 @@ void RegisterGraspEvalCommand(CLI::App& app, int& exit_code) {
     }
     // --merge needs no --detector (the shards' results say what ran); a run does.
     if (config->detector.empty()) throw twinpick::InputError("--detector", "detector", "is required: ff or diffusion");
-    {
-      EvaluationConfig parsed;
-      ParseShard(*shard, &parsed);
-      config->shard_index = parsed.shard_index;
-      config->shard_count = parsed.shard_count;
-    }
+    ParseShardText(*shard, &config->shard_index, &config->shard_count);
     if (config->untrained_seed < -1) {
       throw twinpick::InputError("--untrained-seed", "untrained_seed", "must be >= 0");
     }

@@ -67,12 +67,7 @@ void RegisterPreflightCommand(CLI::App& app, int& exit_code) {
   cmd->callback([flags, uncertainty, &exit_code]() {
     // Every input checked before any work.
     MonteCarloOptions& mc = flags->options.monte_carlo;
-    if (mc.trials < 0 || mc.trials > 100000) throw twinpick::InputError("--trials", "trials", "must be in [0, 100000]");
-    flags->options.run_monte_carlo = mc.trials > 0;
-    if (!uncertainty->empty()) {
-      mc.uncertainty = twin::LoadUncertaintyModel(*uncertainty);
-      mc.uncertainty_source = *uncertainty;
-    }
+    flags->options.run_monte_carlo = ConfigureMonteCarlo(&mc, *uncertainty);
     flags->options.Validate();
     CheckPlannerName(flags->planner);
     if (flags->scene.empty() && flags->scenario == 0 && flags->plan.empty())

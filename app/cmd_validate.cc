@@ -56,12 +56,7 @@ void RegisterValidateCommand(CLI::App& app, int& exit_code) {
   cmd->callback([flags, &exit_code]() {
     flags->options.recordings_dir = flags->recordings;
     MonteCarloOptions& mc = flags->options.monte_carlo;
-    if (mc.trials < 0 || mc.trials > 100000) throw twinpick::InputError("--trials", "trials", "must be in [0, 100000]");
-    flags->options.run_monte_carlo = mc.trials > 0;
-    if (!flags->uncertainty.empty()) {
-      mc.uncertainty = twin::LoadUncertaintyModel(flags->uncertainty);
-      mc.uncertainty_source = flags->uncertainty;
-    }
+    flags->options.run_monte_carlo = ConfigureMonteCarlo(&mc, flags->uncertainty);
     flags->options.Validate();
     const PlanInput loaded = LoadPlanFile(flags->plan);
     // The twin to validate in: the perceived one (from frames), or the plan's / --scene's scene.

@@ -119,7 +119,7 @@ std::string Percent(double ratio) {
 
 }  // namespace
 
-void ParseShard(const std::string& text, EvaluationConfig* config) {
+void ParseShardText(const std::string& text, int* index, int* count) {
   const auto bad = [&text]() {
     return twinpick::InputError("--shard", "shard", "'" + text + "' must be i/N with 0 <= i < N <= 1000, e.g. 0/4");
   };
@@ -131,8 +131,12 @@ void ParseShard(const std::string& text, EvaluationConfig* config) {
     throw bad();
   const int i = std::stoi(a), n = std::stoi(b);
   if (n < 1 || n > 1000 || i >= n) throw bad();
-  config->shard_index = i;
-  config->shard_count = n;
+  *index = i;
+  *count = n;
+}
+
+void ParseShard(const std::string& text, EvaluationConfig* config) {
+  ParseShardText(text, &config->shard_index, &config->shard_count);
 }
 
 void EvaluationConfig::Validate() const {

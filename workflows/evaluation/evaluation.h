@@ -61,7 +61,10 @@ struct EvaluationConfig {
   nlohmann::json Provenance() const;
 };
 
-// Parses "--shard i/N" (0 <= i < N <= 1000) into the config; InputError("--shard", ...) otherwise.
+// Parses "--shard i/N" (0 <= i < N <= 1000); InputError("--shard", ...) otherwise. Shared by eval,
+// grasp-eval and datagen-style shard flags.
+void ParseShardText(const std::string& text, int* index, int* count);
+// The same into the config's shard fields.
 void ParseShard(const std::string& text, EvaluationConfig* config);
 
 // The configuration stored in a results.json / checkpoint (Identity()); InputError naming source.

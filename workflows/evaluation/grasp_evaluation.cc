@@ -350,15 +350,13 @@ GraspEvalConfig GraspEvalConfigFromJson(const nlohmann::json& j, const std::stri
     c.objects = j.at("objects").get<std::string>();
     c.pose_critic = j.at("pose_critic").get<bool>();
     c.mask_stats = j.at("mask_stats").get<int>();
-    const std::string shard = j.value("shard", std::string("0/1"));
-    const auto slash = shard.find('/');
-    if (slash == std::string::npos) throw twinpick::InputError(source, "config.shard", "'" + shard + "' is not i/N");
-    c.shard_index = std::stoi(shard.substr(0, slash));
-    c.shard_count = std::stoi(shard.substr(slash + 1));
+    try {
+      ParseShardText(j.value("shard", std::string("0/1")), &c.shard_index, &c.shard_count);
+    } catch (const twinpick::InputError& e) {
+      throw twinpick::InputError(source, "config.shard", e.what());
+    }
   } catch (const nlohmann::json::exception& e) {
     throw twinpick::InputError(source, "config", std::string("malformed grasp-eval configuration: ") + e.what());
-  } catch (const std::logic_error&) {
-    throw twinpick::InputError(source, "config.shard", "not i/N with integers");
   }
   return c;
 }

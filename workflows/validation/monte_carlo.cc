@@ -41,10 +41,16 @@ Influence BestSplit(const std::string& name, const std::string& unit, const std:
   // Threshold-free: Mann-Whitney U of the failed trials' values against the successful ones'.
   const int n_fail = total_failures, n_ok = n - total_failures;
   if (n_fail > 0 && n_ok > 0) {
-    double u = 0.0;
-    for (int i = 0; i < n; ++i)
-      for (int k = 0; k < n; ++k)
-        if (failed[i] && !failed[k]) u += x[i] > x[k] ? 1.0 : x[i] == x[k] ? 0.5 : 0.0;
+    // U from the ranks (ties share their mean rank): the failures' rank sum minus its minimum.
+    double failed_rank_sum = 0.0;
+    for (int k = 0; k < n;) {
+      int end = k;
+      while (end + 1 < n && x[order[end + 1]] == x[order[k]]) ++end;
+      const double rank = 0.5 * (k + end) + 1.0;
+      for (int r = k; r <= end; ++r) failed_rank_sum += failed[order[r]] ? rank : 0.0;
+      k = end + 1;
+    }
+    const double u = failed_rank_sum - 0.5 * n_fail * (n_fail + 1.0);
     best.auc = u / (static_cast<double>(n_fail) * n_ok);
     const double sd = std::sqrt(static_cast<double>(n_fail) * n_ok * (n + 1) / 12.0);
     const double z = (u - 0.5 * n_fail * n_ok) / sd;
@@ -101,6 +107,15 @@ void MonteCarloOptions::Validate() const {
     throw InputError("--min-success", "min_success", std::to_string(min_success) + " outside [0, 1]");
   if (threads < 0 || threads > 64) throw InputError("--threads", "threads", "must be in [0, 64] (0 = all cores)");
   uncertainty.Validate(uncertainty_source);
+}
+
+bool ConfigureMonteCarlo(MonteCarloOptions* options, const std::string& uncertainty_path) {
+  if (options->trials < 0 || options->trials > 100000) throw InputError("--trials", "trials", "must be in [0, 100000]");
+  if (!uncertainty_path.empty()) {
+    options->uncertainty = twin::LoadUncertaintyModel(uncertainty_path);
+    options->uncertainty_source = uncertainty_path;
+  }
+  return options->trials > 0;
 }
 
 std::vector<Influence> AnalyseInfluences(const std::vector<MonteCarloTrial>& trials, const Eigen::Vector2d& radial_W) {

@@ -28,6 +28,10 @@ struct MonteCarloOptions {
   void Validate() const;            // InputError naming --trials / --min-success / --threads
 };
 
+// From a command's flags: trials (0 = no Monte Carlo; InputError("--trials") outside [0, 100000])
+// and --uncertainty FILE ("" = the defaults). Returns whether to run it.
+bool ConfigureMonteCarlo(MonteCarloOptions* options, const std::string& uncertainty_path);
+
 struct MonteCarloTrial {
   int index = 0;
   twin::Perturbation perturbation;

@@ -41,6 +41,7 @@ void RegisterDemoCommand(CLI::App& app, int& exit_code) {
   cmd->add_flag("--no-video", flags->no_video, "skip the video and keyframes (faster)");
   cmd->add_option("--fps", flags->video.fps, "video frame rate")->capture_default_str();
   cmd->add_option("--camera", flags->video.camera, "video camera")->capture_default_str();
+  AddVideoLookFlags(cmd, &flags->video);
   cmd->add_option("--recordings", flags->recordings, "parent directory of the run directory (default: recordings/)");
   cmd->callback([flags, &exit_code]() {
     using Clock = std::chrono::steady_clock;

@@ -54,6 +54,7 @@ void RegisterPreflightCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--height", flags->options.video.height_px, "video height in pixels")->capture_default_str();
   cmd->add_option("--camera", flags->options.video.camera, "camera of the video (cam_overview, cam_pick, cam_rack)")
       ->capture_default_str();
+  AddVideoLookFlags(cmd, &flags->options.video);
   // Monte Carlo (issue 14): the plan in perturbed twins, the probability and what it hinges on.
   MonteCarloOptions& mc = flags->options.monte_carlo;
   mc.trials = 0;
@@ -105,6 +106,7 @@ void RegisterPreflightCommand(CLI::App& app, int& exit_code) {
     }
     PreflightInfo info;
     info.created_utc = twin::UtcNowIso8601();
+    info.scene = &scene;
     info.title = world_note.empty() ? "twinpick pre-flight: scenario " + std::to_string(scene.scenario) + ", seed " +
                                           std::to_string(scene.seed)
                                     : "twinpick pre-flight in the " + world_note;

@@ -28,6 +28,7 @@ void RegisterReplayCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--height", flags->video_options.height_px, "video height in pixels")->capture_default_str();
   cmd->add_option("--camera", flags->video_options.camera, "camera of the video (cam_overview, cam_pick, cam_rack)")
       ->capture_default_str();
+  AddVideoLookFlags(cmd, &flags->video_options);
   cmd->add_option("--recordings", flags->recordings, "parent directory of the run directory (default: recordings/)");
   cmd->callback([flags, &exit_code]() {
     ReplayRequest request;

@@ -3,6 +3,8 @@
 // (0 ok, 1 task failed / plan rejected, 2 bad input).
 #include <CLI/CLI.hpp>
 
+#include "workflows/validation/replay_pipeline.h"
+
 namespace twinpick::workflows {}
 
 namespace twinpick::app {
@@ -26,5 +28,10 @@ void RegisterGraspEvalCommand(CLI::App& app, int& exit_code);
 void RegisterValidateCommand(CLI::App& app, int& exit_code);
 void RegisterPreflightCommand(CLI::App& app, int& exit_code);
 void RegisterSubmitCommand(CLI::App& app, int& exit_code);
+void RegisterReportCommand(CLI::App& app, int& exit_code);
+
+// The video's look, shared by replay, demo and preflight: --video-layout, --no-captions,
+// --msaa, --shadows, --collision-look (app/video_flags.cc).
+void AddVideoLookFlags(CLI::App* cmd, VideoOptions* video);
 
 }  // namespace twinpick::app

@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   twinpick::app::RegisterValidateCommand(app, exit_code);
   twinpick::app::RegisterPreflightCommand(app, exit_code);
   twinpick::app::RegisterSubmitCommand(app, exit_code);
+  twinpick::app::RegisterReportCommand(app, exit_code);
 
   try {
     app.parse(argc, argv);

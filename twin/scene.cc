@@ -28,8 +28,17 @@ std::string Vec(std::initializer_list<double> xs) {
   return s;
 }
 
+
+}  // namespace
+
+std::vector<TriangleMesh> LoadSceneMeshes(const Scene& scene) {
+  std::vector<TriangleMesh> meshes;
+  for (const auto& o : scene.objects) meshes.push_back(LoadObjectMesh(o.descriptor));
+  return meshes;
+}
+
 // <mesh> with inline vertices (9 significant digits) and faces.
-std::string MeshAsset(const std::string& name, const TriangleMesh& mesh) {
+std::string MeshAssetXml(const std::string& name, const TriangleMesh& mesh) {
   std::string xml = "    <mesh name=\"" + name + "\" vertex=\"";
   char buf[96];
   for (size_t i = 0; i < mesh.vertices_m.size(); ++i) {
@@ -46,21 +55,13 @@ std::string MeshAsset(const std::string& name, const TriangleMesh& mesh) {
   return xml + "\"/>\n";
 }
 
-}  // namespace
-
-std::vector<TriangleMesh> LoadSceneMeshes(const Scene& scene) {
-  std::vector<TriangleMesh> meshes;
-  for (const auto& o : scene.objects) meshes.push_back(LoadObjectMesh(o.descriptor));
-  return meshes;
-}
-
 std::string SceneToMjcfWithMeshes(const Scene& scene, const std::vector<TriangleMesh>& meshes_O) {
   std::string assets = "  <asset>\n", bodies = "  <worldbody>\n";
   // Objects: one free body with one mesh geom each, placed at its scene pose.
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     const SceneObject& o = scene.objects[i];
     const std::string body = names::kObjectBodyPrefix + std::to_string(i);
-    assets += MeshAsset(body + "_mesh", meshes_O.at(i));
+    assets += MeshAssetXml(body + "_mesh", meshes_O.at(i));
     const auto& c = kPalette[i % kPaletteSize];
     const Eigen::Quaterniond& q = o.R_WO;
     bodies += "    <body name=\"" + body + "\" pos=\"" + Vec({o.p_WO_m.x(), o.p_WO_m.y(), o.p_WO_m.z()}) +

@@ -9,6 +9,9 @@
 
 namespace twinpick::twin {
 
+// <mesh name="name" vertex="..." face="..."/> with inline vertices (9 significant digits).
+std::string MeshAssetXml(const std::string& name, const TriangleMesh& mesh);
+
 // meshes_O[i]: object i's mesh in its object frame [m] (scale applied). Bodies carry the
 // object poses, so the free joints' qpos0 are the scene poses.
 std::string SceneToMjcfWithMeshes(const Scene& scene, const std::vector<TriangleMesh>& meshes_O);

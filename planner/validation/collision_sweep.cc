@@ -112,6 +112,7 @@ SweepResult SweepCollisions(const twinpick::JointTrajectory& plan, SceneGeometry
         env_min = p.distance_m;
         t_env_min = t;
         env_min_where = where;
+        out.closest_environment = {t, p.distance_m, where, kin.proxies()[p.proxy].geom_name, collision.shape_name(p.shape)};
       }
       *seg_env = std::min(*seg_env, p.distance_m);
       if (p.distance_m < options.clearance_margin_m) {
@@ -125,6 +126,7 @@ SweepResult SweepCollisions(const twinpick::JointTrajectory& plan, SceneGeometry
         self_min = p.distance_m;
         t_self_min = t;
         self_min_where = where;
+        out.closest_self = {t, p.distance_m, where, kin.proxies()[p.proxy_a].geom_name, kin.proxies()[p.proxy_b].geom_name};
       }
       *seg_self = std::min(*seg_self, p.distance_m);
       if (p.distance_m < options.self_margin_m) {

@@ -35,9 +35,20 @@ struct ClearanceSample {
   double self_m = 0.0;         // smallest self distance (clipped)
 };
 
+// The closest the robot came to something over the whole sweep (for the 3D replay's highlight).
+struct ClosestApproach {
+  double t_s = -1.0;            // plan time of the minimum; -1: nothing came within the sweep's horizon
+  double distance_m = 0.0;      // signed distance (< 0: penetration)
+  std::string where;            // "panda_link5:panda_link5_col vs table_top"
+  std::string geom_a;           // the robot proxy's MJCF geom ("" when it has none)
+  std::string geom_b;           // the other shape's name (an MJCF geom for the cell and objects) or robot geom
+};
+
 struct SweepResult {
   CheckResult environment;      // id "environment"
   CheckResult self;             // id "self"
+  ClosestApproach closest_environment;
+  ClosestApproach closest_self;
   std::vector<ClearanceSample> clearance;  // one per segment (its minimum), for plots
   long samples = 0;
   double max_sample_step_m = 0.0;  // largest point travel between two samples actually used

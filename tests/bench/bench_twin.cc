@@ -51,6 +51,17 @@ BENCHMARK(BM_TwinPhysicsStep5Objects)->Unit(benchmark::kMicrosecond);
 
 // Replay of the scripted pick-and-place in a scene of range(0) objects; real-time factor =
 // simulated s / wall s.
+// The video looks the benchmark compares.
+workflows::VideoOptions VideoLook(int look) {
+  workflows::VideoOptions vo;
+  vo.robot_meshes = look != 0;
+  vo.captions = look != 0;
+  vo.msaa_samples = (look == 2 || look == 4) ? 4 : 0;
+  vo.shadows = look == 3 || look == 4;
+  vo.layout = look == 5 ? "quad" : "single";
+  return vo;
+}
+
 void ReplayBench(benchmark::State& state, bool video) {
   const twin::Scene scene = BenchScene(static_cast<int>(state.range(0)), 1);
   auto m = twin::LoadSceneModel(scene, twin::MjcfDir());
@@ -69,16 +80,18 @@ void ReplayBench(benchmark::State& state, bool video) {
     const auto t0 = std::chrono::steady_clock::now();
     twin::ExecutionResult r;
     if (video) {
-      workflows::VideoOptions vo;
+      workflows::VideoOptions vo = VideoLook(static_cast<int>(state.range(1)));
       vo.enabled = true;
       const std::string dir = "/tmp/twinpick_bench_video";
       std::filesystem::create_directories(dir);
-      workflows::RunRecorder rec(*m, vo, dir + "/video.mp4", dir);
+      workflows::RunRecorder rec(scene, plan.plan, vo, dir + "/video.mp4", dir);
       r = twin::ExecuteTrajectory(*m, *d, idx, plan.plan, twin::ExecutorOptions{},
                                   [&rec](const mjData& dd) { rec.AddFrame(dd); }, 1.0 / vo.fps);
       rec.Finish();
       state.counters["render_s"] = rec.render_wall_s();
       state.counters["encode_s"] = rec.encode_wall_s();
+      state.counters["render_ms_per_frame"] = 1000.0 * rec.render_wall_s() / std::max(1, rec.frames());
+      state.counters["encode_ms_per_frame"] = 1000.0 * rec.encode_wall_s() / std::max(1, rec.frames());
     } else {
       r = twin::ExecuteTrajectory(*m, *d, idx, plan.plan, twin::ExecutorOptions{});
     }
@@ -92,7 +105,11 @@ void ReplayBench(benchmark::State& state, bool video) {
 void BM_TwinReplayNoVideo(benchmark::State& state) { ReplayBench(state, false); }
 void BM_TwinReplayVideo640x480at30fps(benchmark::State& state) { ReplayBench(state, true); }
 BENCHMARK(BM_TwinReplayNoVideo)->ArgName("objects")->Arg(3)->Arg(5)->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK(BM_TwinReplayVideo640x480at30fps)->ArgName("objects")->Arg(3)->Arg(5)->Unit(benchmark::kMillisecond)->Iterations(2);
+// look (docs/rendering.md "Video looks"): 0 collision geoms, no captions (before issue 16); 1 the
+// default (visual meshes, captions); 2 + 4x MSAA; 3 + shadows; 4 + both; 5 the 2x2 view.
+BENCHMARK(BM_TwinReplayVideo640x480at30fps)->ArgNames({"objects", "look"})
+    ->Args({3, 1})->Args({5, 0})->Args({5, 1})->Args({5, 2})->Args({5, 3})->Args({5, 4})->Args({5, 5})
+    ->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 }  // namespace twinpick

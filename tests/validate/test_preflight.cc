@@ -12,6 +12,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "tests/app/run_twinpick.h"
+#include "tests/validate/chromium_page.h"
 #include "tests/validate/crafted_plans.h"
 #include "tests/validate/validate_fixture.h"
 
@@ -77,9 +78,17 @@ void CheckReportFiles() {
   EXPECT_NE(ok.find("<svg"), std::string::npos);
   EXPECT_NE(ok.find("data:image/png;base64,"), std::string::npos);
   EXPECT_NE(ok.find("data:video/mp4;base64,"), std::string::npos);
-  EXPECT_EQ(ok.find("http://"), ok.find("http://www.w3.org/2000/svg"));
-  EXPECT_EQ(ok.find("https://"), std::string::npos);
-  EXPECT_EQ(ok.find("<script"), std::string::npos);
+  // Nothing fetched: no src/href/url() outside the page (namespace strings in SVG and three.js are not fetches).
+  for (const char* fetch : {"src=\"http", "href=\"http", "url(http", "src=\"//", "import(", "fetch("})
+    EXPECT_EQ(ok.find(fetch), std::string::npos) << fetch;
+  // The only scripts: the 3D replay's data and its viewer, both inline (issue 16).
+  for (const std::string* page : {&ok, &bad}) {
+    size_t scripts = 0;
+    for (size_t p = page->find("<script"); p != std::string::npos; p = page->find("<script", p + 1)) ++scripts;
+    EXPECT_EQ(scripts, 2u);
+    EXPECT_EQ(page->find("<script src"), std::string::npos);
+    EXPECT_NE(page->find("<section id=\"replay3d\""), std::string::npos);
+  }
   EXPECT_NE(bad.find("recorded for another scene"), std::string::npos);
   // The robustness section: probability, classes, influences, outcome strips, the worst trial filmed.
   EXPECT_EQ(r.robust_run.exit_code, 1) << r.robust_run.output;
@@ -103,44 +112,6 @@ TEST(Preflight, MalformedInputExitsTwoAndWritesNoReport) {
   EXPECT_FALSE(fs::exists(dir + "/report.html"));
 }
 
-// ---- Headless Chromium ----
-
-bool HaveChromium() { return std::system("command -v chromium >/dev/null 2>&1") == 0; }
-
-struct PageCheck {
-  std::string console;  // Chromium's console lines (errors and any other message)
-  std::string dom;
-  cv::Mat screenshot;
-};
-
-// One Chromium run per page: the DOM after load (--dump-dom, stdout), a screenshot, and the
-// console logged to stderr; all pages at once (Chromium's ~4 s start-up is mostly waiting).
-std::vector<PageCheck> LoadInChromium(const std::vector<std::string>& pages) {
-  std::vector<std::thread> runs;
-  for (size_t i = 0; i < pages.size(); ++i) {
-    const std::string work = pages[i] + ".chromium";
-    fs::create_directories(work);
-    const std::string flags = "--headless --no-sandbox --disable-gpu --no-first-run --user-data-dir=" + work;
-    const std::string url = "file://" + fs::absolute(pages[i]).string();
-    runs.emplace_back([=] {
-      std::system(("chromium " + flags + " --enable-logging=stderr --v=0 --window-size=1280,1400 --screenshot=" + work +
-                   "/shot.png --dump-dom " + url + " >" + work + "/dom.html 2>" + work + "/console.log").c_str());
-    });
-  }
-  for (auto& t : runs) t.join();
-  std::vector<PageCheck> out(pages.size());
-  for (size_t i = 0; i < pages.size(); ++i) {
-    const std::string work = pages[i] + ".chromium";
-    std::istringstream lines(ReadText(work + "/console.log"));
-    for (std::string line; std::getline(lines, line);)
-      if (line.find("CONSOLE") != std::string::npos || line.find("Uncaught") != std::string::npos)
-        out[i].console += line + "\n";
-    out[i].screenshot = cv::imread(work + "/shot.png", cv::IMREAD_COLOR);
-    out[i].dom = ReadText(work + "/dom.html");
-  }
-  return out;
-}
-
 // The approved report, the rejected one, and a control page with deliberate console errors.
 const std::vector<PageCheck>& ChromiumPages() {
   static const std::vector<PageCheck> pages = [] {
@@ -150,14 +121,6 @@ const std::vector<PageCheck>& ChromiumPages() {
     return LoadInChromium({r.approved_html, r.rejected_html, control, r.robust_html});
   }();
   return pages;
-}
-
-// Pixels within 40 of an RGB colour.
-int CountColour(const cv::Mat& bgr, int r, int g, int b) {
-  cv::Mat mask;
-  cv::inRange(bgr, cv::Scalar(std::max(0, b - 40), std::max(0, g - 40), std::max(0, r - 40)),
-              cv::Scalar(std::min(255, b + 40), std::min(255, g + 40), std::min(255, r + 40)), mask);
-  return cv::countNonZero(mask);
 }
 
 // One test (ctest runs each test in its own process: the two preflight runs are made once).
@@ -183,7 +146,17 @@ TEST(Preflight, WritesOneSelfContainedHtmlThatLoadsCleanlyInChromium) {
     cv::meanStdDev(p.screenshot, mean, stddev);
     EXPECT_GT(stddev[0] + stddev[1] + stddev[2], 15.0) << c.word << ": blank screenshot";
     EXPECT_GT(CountColour(p.screenshot, c.r, c.g, c.b), 5000) << c.word << ": verdict banner not visible";
+    // The 3D replay started (WebGL in headless Chromium: SwiftShader) and drew its timeline.
+    EXPECT_NE(p.dom.find("id=\"replay3d\" data-ready=\"yes\""), std::string::npos) << c.word << ": 3D replay not started";
+    EXPECT_NE(p.dom.find("class=\"phase-band"), std::string::npos) << c.word;
   }
+  // Markers: the approved plan's gripper events and closest clearance; the rejected plan's failed checks.
+  const std::string& ok = pages.at(0).dom;
+  for (const char* kind : {"close", "open", "clearance"})
+    EXPECT_NE(ok.find(std::string("class=\"marker marker-") + kind + "\""), std::string::npos) << kind;
+  EXPECT_EQ(ok.find("class=\"marker marker-violation\""), std::string::npos);
+  EXPECT_NE(pages.at(1).dom.find("class=\"marker marker-violation\""), std::string::npos);
+  EXPECT_NE(pages.at(3).dom.find("class=\"marker marker-violation\""), std::string::npos);
 }
 
 }  // namespace

@@ -43,6 +43,7 @@ OffscreenRenderer::OffscreenRenderer(const mjModel& m, int width_px, int height_
   context_model_->vis.global.offwidth = std::max(m.vis.global.offwidth, width_px);
   context_model_->vis.global.offheight = std::max(m.vis.global.offheight, height_px);
   context_model_->vis.quality.offsamples = options.msaa_samples;
+  if (options.shadows && context_model_->vis.quality.shadowsize <= 0) context_model_->vis.quality.shadowsize = 2048;
 
   // Scene sized for every geom and site plus decor.
   mjv_defaultScene(&scene_);
@@ -121,6 +122,7 @@ void OffscreenRenderer::RenderPass(const mjData& d, const CameraView& view, Pass
   scene_.flags[mjRND_SHADOW] = (!sensor && options_.shadows) ? 1 : 0;
   scene_.flags[mjRND_REFLECTION] = (!sensor && options_.reflections) ? 1 : 0;
   scene_.flags[mjRND_SKYBOX] = (!sensor && options_.skybox) ? 1 : 0;
+  if (!sensor && options_.decorate_color) options_.decorate_color(d, scene_);
 
   // Segmentation colour = segid + 1 (24-bit RGB); remember which label each segid carries.
   if (sensor) {

@@ -2,6 +2,7 @@
 // MuJoCo offscreen rendering of one model into OpenCV images: colour, depth in metres and
 // object segmentation, from a model camera or the free camera (see docs/rendering.md).
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -16,9 +17,11 @@ namespace twinpick::render {
 // How to render; the defaults are the fast path (~9 ms per 640x480 frame with llvmpipe).
 struct RendererOptions {
   int msaa_samples = 0;      // offscreen multisamples for colour (0: none; segmentation never uses MSAA)
-  bool shadows = false;      // shadow mapping (also needs <quality shadowsize> > 0)
+  bool shadows = false;      // shadow mapping (a 2048 shadow map when the model's <quality shadowsize> is 0)
   bool reflections = false;  // reflective planes and boxes
   bool skybox = false;       // skybox texture, if the model has one
+  // Called in every colour pass after the scene is built from d (e.g. RobotAppearance::Decorate).
+  std::function<void(const mjData& d, mjvScene& scene)> decorate_color;
 };
 
 // Images of one combined capture (rows top-down, all width x height).

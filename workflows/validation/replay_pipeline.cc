@@ -50,6 +50,11 @@ void VideoOptions::Validate() const {
   if (height_px < 16 || height_px > 2160 || height_px % 2 != 0)
     throw twinpick::InputError("--video-size", "height", "must be an even number of pixels in [16, 2160]");
   if (!(fps >= 1.0 && fps <= 120.0)) throw twinpick::InputError("--fps", "fps", "must be in [1, 120] frames per second");
+  if (layout != "single" && layout != "quad")
+    throw twinpick::InputError("--video-layout", "layout", "must be single or quad, got '" + layout + "'");
+  if (layout == "quad" && (width_px % 4 != 0 || height_px % 4 != 0))
+    throw twinpick::InputError("--video-size", "width/height", "the quad layout needs a width and height divisible by 4");
+  if (msaa_samples < 0 || msaa_samples > 16) throw twinpick::InputError("--msaa", "msaa", "must be in [0, 16] samples");
 }
 
 std::string DefaultRecordingsDir() {
@@ -101,7 +106,7 @@ ReplayOutcome ReplayAndRecord(const ReplayRequest& request, std::ostream& progre
   std::optional<RunRecorder> recorder;
   if (request.video.enabled) {
     std::filesystem::create_directories(run.File("keyframes"));
-    recorder.emplace(m, request.video, run.File("video.mp4"), run.File("keyframes"));
+    recorder.emplace(request.scene, request.plan.planned, request.video, run.File("video.mp4"), run.File("keyframes"));
   }
   auto keys = KeyframeTimes(request.plan.planned);
   size_t next_key = 0;
@@ -143,7 +148,7 @@ ReplayOutcome ReplayAndRecord(const ReplayRequest& request, std::ostream& progre
   log.contacts = std::move(exec.contacts);
   log.verdict = verdict;
   if (recorder) {
-    recorder->Finish();
+    recorder->Finish(&verdict);
     log.meta.timings_s["video_render_wall"] = recorder->render_wall_s();
     log.meta.timings_s["video_encode_wall"] = recorder->encode_wall_s();
   }

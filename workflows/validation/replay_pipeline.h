@@ -17,6 +17,11 @@ struct VideoOptions {
   int height_px = 480;
   double fps = 30.0;
   std::string camera = "cam_overview";
+  std::string layout = "single";  // "single": `camera`; "quad": overview, pick camera, rack camera, hand close-up (2x2)
+  bool captions = true;           // time and phase on every frame, a closing card with the verdict
+  bool robot_meshes = true;       // the robot's visual meshes (false: its collision geoms, as before issue 16)
+  int msaa_samples = 0;           // anti-aliasing samples, [0, 16] (docs/rendering.md: cost per frame)
+  bool shadows = false;           // shadow mapping
   void Validate() const;  // throws twinpick::InputError("--video-*", ...)
 };
 

@@ -17,6 +17,7 @@
 #include "common/input_error.h"
 #include "twin/judge.h"
 #include "twin/plan_validation.h"
+#include "twin/trajectory_log_io.h"
 
 namespace twinpick::workflows {
 namespace {
@@ -42,7 +43,16 @@ std::string ReadBytes(const std::string& path) {
   return ss.str();
 }
 
-// A private temporary directory, removed with the object.
+// The video and keyframes of a run directory, when it has them.
+void ReadRunMedia(const std::string& run_dir, ValidationReport* rep) {
+  if (fs::exists(run_dir + "/video.mp4")) rep->video_mp4 = ReadBytes(run_dir + "/video.mp4");
+  if (!fs::is_directory(run_dir + "/keyframes")) return;
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(run_dir + "/keyframes"))
+    if (e.path().extension() == ".png") names.push_back(e.path().string());
+  std::sort(names.begin(), names.end());
+  for (const auto& n : names) rep->keyframes_png.emplace_back(fs::path(n).stem().string(), ReadBytes(n));
+}
 
 // Scene identity: the plan's model hash (when it has one) against the scene's, the target index.
 val::CheckResult SceneCheck(const PlanInput& input, const twin::Scene& scene, const std::string& hash, int target) {
@@ -189,6 +199,8 @@ ValidationReport RunValidation(const PlanInput& input, const twin::Scene& scene,
              << options.sweep.clearance_margin_m * 1000 << " mm)\n";
     const val::SweepResult sweep = val::SweepCollisions(rep.plan, geometry, rep.target_object, close, options.sweep);
     rep.clearance = sweep.clearance;
+    rep.closest_environment = sweep.closest_environment;
+    rep.closest_self = sweep.closest_self;
     rep.clearance_margin_m = options.sweep.clearance_margin_m;
     rep.self_margin_m = options.sweep.self_margin_m;
     rep.checks.push_back(sweep.environment);
@@ -212,7 +224,10 @@ ValidationReport RunValidation(const PlanInput& input, const twin::Scene& scene,
   } else if (!positions_ok) {
     rep.checks.push_back(Skipped("physics", physics_title, "joint positions outside the limits; the twin refuses the plan"));
   } else {
-    progress << "  physics execution in the twin" << (options.video.enabled ? " (with video)" : "") << "\n";
+    if (options.recorded_run_dir.empty())
+      progress << "  physics execution in the twin" << (options.video.enabled ? " (with video)" : "") << "\n";
+    else
+      progress << "  physics: the run recorded in " << options.recorded_run_dir << "\n";
     t0 = Clock::now();
     std::unique_ptr<TempFolder> temp;
     ReplayRequest req;
@@ -222,7 +237,7 @@ ValidationReport RunValidation(const PlanInput& input, const twin::Scene& scene,
     req.plan_source = input.source;
     req.video = options.video;
     req.label = "validate";
-    if (options.recordings_dir.empty()) {
+    if (options.recordings_dir.empty() && options.recorded_run_dir.empty()) {
       temp = std::make_unique<TempFolder>("twinpick-validate");
       req.recordings_dir = temp->path;
     } else {
@@ -232,18 +247,22 @@ ValidationReport RunValidation(const PlanInput& input, const twin::Scene& scene,
     phys.id = "physics";
     phys.title = physics_title;
     phys.limit_source = "twin/judge.h (upright within 15 deg, within 5 cm of the place target, released, no arm contacts)";
-    const ReplayOutcome outcome = ReplayAndRecord(req, progress);
-    rep.physics_ran = true;
-    rep.verdict = outcome.log.verdict;
-    rep.run_dir = temp ? "" : outcome.run_dir;
-    if (options.video.enabled) {
-      rep.video_mp4 = ReadBytes(outcome.run_dir + "/video.mp4");
-      std::vector<std::string> names;
-      for (const auto& e : fs::directory_iterator(outcome.run_dir + "/keyframes"))
-        if (e.path().extension() == ".png") names.push_back(e.path().string());
-      std::sort(names.begin(), names.end());
-      for (const auto& n : names) rep.keyframes_png.emplace_back(fs::path(n).stem().string(), ReadBytes(n));
+    if (options.recorded_run_dir.empty()) {
+      const ReplayOutcome outcome = ReplayAndRecord(req, progress);
+      rep.verdict = outcome.log.verdict;
+      rep.executed = outcome.log.executed;
+      rep.run_dir = temp ? "" : outcome.run_dir;
+      if (options.video.enabled) ReadRunMedia(outcome.run_dir, &rep);
+    } else {
+      // A run recorded earlier (`twinpick report`): its verdict, samples and media, no new physics.
+      const twin::TrajectoryLog run = twin::ReadLogJson(options.recorded_run_dir + "/log.json");
+      rep.verdict = run.verdict;
+      rep.executed = run.executed;
+      rep.run_dir = options.recorded_run_dir;
+      ReadRunMedia(options.recorded_run_dir, &rep);
+      phys.limit_source += "; the run recorded in " + options.recorded_run_dir + " (not executed again)";
     }
+    rep.physics_ran = true;
     phys.passed = rep.verdict.success;
     for (const auto& f : rep.verdict.findings) {
       val::Violation v;
@@ -258,7 +277,7 @@ ValidationReport RunValidation(const PlanInput& input, const twin::Scene& scene,
     rep.checks.push_back(TrackingCheck(rep.verdict.tracking));
     rep.timings_s["physics"] = Since(t0);
     // 6. The same plan in perturbed twins: how likely it is to work on the real cell.
-    if (options.run_monte_carlo) {
+    if (options.run_monte_carlo && options.recorded_run_dir.empty()) {
       progress << "  monte carlo: " << options.monte_carlo.trials << " perturbed executions\n";
       t0 = Clock::now();
       rep.monte_carlo = RunMonteCarlo(scene, input.plan.planned, rep.target_object, options.monte_carlo, progress);
@@ -289,11 +308,12 @@ ValidationReport RunValidation(const PlanInput& input, const twin::Scene& scene,
         t0 = Clock::now();
         TempFolder film("twinpick-worst");
         std::filesystem::create_directories(film.path + "/keyframes");
-        RunRecorder recorder(m, options.video, film.path + "/worst.mp4", film.path + "/keyframes");
+        RunRecorder recorder(scene, input.plan.planned, options.video, film.path + "/worst.mp4", film.path + "/keyframes");
         const auto& worst = rep.monte_carlo.trials[static_cast<size_t>(rep.monte_carlo.worst_trial)];
-        twin::ExecutePerturbed(m, idx, input.plan.planned, JudgeTaskFor(scene, rep.target_object), worst.perturbation,
-                               [&recorder](const mjData& d) { recorder.AddFrame(d); }, 1.0 / options.video.fps);
-        recorder.Finish();
+        const twin::Verdict worst_verdict = twin::ExecutePerturbed(
+            m, idx, input.plan.planned, JudgeTaskFor(scene, rep.target_object), worst.perturbation,
+            [&recorder](const mjData& d) { recorder.AddFrame(d); }, 1.0 / options.video.fps);
+        recorder.Finish(&worst_verdict);
         rep.monte_carlo_worst_mp4 = ReadBytes(film.path + "/worst.mp4");
         rep.timings_s["monte_carlo_worst_video"] = Since(t0);
       }

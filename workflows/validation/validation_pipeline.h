@@ -23,6 +23,9 @@ struct ValidationOptions {
   planner::validation::GripperCheckOptions gripper;
   VideoOptions video;              // video.enabled: record video + keyframes of the physics run
   std::string recordings_dir;      // where the physics run directory goes; "" = a temporary directory, deleted
+  // "" = execute the plan in the twin; else a run directory recorded earlier (log.json, video.mp4,
+  // keyframes/): its verdict and samples stand for the physics run (`twinpick report`).
+  std::string recorded_run_dir;
   // Monte Carlo (issue 14): trials > 0 also runs the plan in that many perturbed twins after the
   // nominal run; the plan is approved only when the nominal checks pass and the success
   // probability's 95 % lower bound is >= monte_carlo.min_success.
@@ -50,10 +53,12 @@ struct ValidationReport {
   std::vector<planner::validation::ClearanceSample> clearance;
   double clearance_margin_m = 0.0, self_margin_m = 0.0;
   double t_close_s = -1.0, t_open_s = -1.0;
+  planner::validation::ClosestApproach closest_environment, closest_self;  // for the 3D replay
   // The physics run (when it ran).
   bool physics_ran = false;
   twin::Verdict verdict;
   std::string run_dir;               // "" when the run went to a temporary directory now deleted
+  std::vector<twin::ExecutedSample> executed;  // the physics run's samples (the 3D replay draws them)
   std::string video_mp4;             // bytes of the video (video.enabled)
   std::vector<std::pair<std::string, std::string>> keyframes_png;  // (name, PNG bytes)
   std::map<std::string, double> timings_s;  // validation stages

@@ -37,6 +37,7 @@ void RegisterPreflightCommand(CLI::App& app, int& exit_code) {
   };
   auto flags = std::make_shared<Flags>();
   flags->options.video.enabled = true;
+  flags->options.video.msaa_samples = 4;  // the operator watches it (docs/rendering.md "Video looks")
   cmd->add_option("--scene", flags->scene, "scene JSON (or give --scenario and --seed)");
   cmd->add_option("--scenario", flags->scenario, "scenario 1..3 of a generated scene (with --seed, instead of --scene)");
   cmd->add_option("--seed", flags->seed, "seed of the generated scene");

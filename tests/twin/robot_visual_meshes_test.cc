@@ -209,38 +209,5 @@ TEST(RobotVisualMeshes, CoverTheCollisionGeomsAndStayClose) {
   }
 }
 
-TEST(RobotVisualMeshes, WritesReadyPoseObjWhenAsked) {
-  const char* path = std::getenv("TWINPICK_WRITE_VISUAL_OBJ");
-  if (path == nullptr || *path == '\0') {
-    GTEST_SKIP() << "set TWINPICK_WRITE_VISUAL_OBJ=/path/robot.obj to write it";
-  }
-  // Pose the cell at the ready configuration, gripper open.
-  const auto model = testing::CellWith("");
-  auto data = MakeData(*model);
-  mj_resetData(model.get(), data.get());
-  SetReadyPose(*model, *data, CellIndex::Resolve(*model));
-  // One object per part, vertices in the world frame with their colour (v x y z r g b).
-  std::FILE* obj = std::fopen(path, "w");
-  ASSERT_NE(obj, nullptr) << path;
-  int first_vertex = 1;
-  for (const RobotVisualPart& part : RobotVisualParts()) {
-    const int b = mj_name2id(model.get(), mjOBJ_BODY, part.body.c_str());
-    ASSERT_GE(b, 0) << part.body;
-    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R_WB(data->xmat + 9 * b);
-    const Eigen::Map<const Vec3> p_WB_m(data->xpos + 3 * b);
-    std::fprintf(obj, "o %s\n", part.name.c_str());
-    for (const Vec3& v_B : part.mesh_B.vertices_m) {
-      const Vec3 v_W = R_WB * v_B + p_WB_m;
-      std::fprintf(obj, "v %.6f %.6f %.6f %.3f %.3f %.3f\n", v_W.x(), v_W.y(), v_W.z(), part.rgba[0], part.rgba[1],
-                   part.rgba[2]);
-    }
-    for (const auto& f : part.mesh_B.faces) {
-      std::fprintf(obj, "f %d %d %d\n", f[0] + first_vertex, f[1] + first_vertex, f[2] + first_vertex);
-    }
-    first_vertex += static_cast<int>(part.mesh_B.vertices_m.size());
-  }
-  EXPECT_EQ(std::fclose(obj), 0) << path;
-}
-
 }  // namespace
 }  // namespace twinpick::twin

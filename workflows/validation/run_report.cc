@@ -1,6 +1,7 @@
 #include "workflows/validation/run_report.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -71,6 +72,12 @@ std::string RenderedThumbnail(const twin::Scene& scene, const twin::TrajectoryLo
   return std::string(png.begin(), png.end());
 }
 
+std::string Seconds(double t_s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f s", t_s);
+  return buf;
+}
+
 // Run directories below folder (not folder itself), depth <= 3, sorted.
 std::vector<std::string> FindRunDirs(const std::string& folder) {
   std::vector<std::string> out;
@@ -110,7 +117,7 @@ std::string IndexHtml(const std::string& folder, const std::vector<RunSummary>& 
          "</a></td><td class=\"" + word + "\">" + word + "</td><td>" + (r.success ? "success" : "failed") + ": " +
          HtmlEscape(r.reason) + "</td><td>" + HtmlEscape(r.planner.empty() ? "-" : r.planner) + "</td><td>scenario " +
          std::to_string(r.scenario) + ", seed " + std::to_string(r.seed) + ", target obj_" + std::to_string(r.target_object) +
-         "</td><td>" + std::to_string(static_cast<int>(r.duration_s * 10 + 0.5) / 10.0).substr(0, 5) + " s</td><td>" +
+         "</td><td>" + Seconds(r.duration_s) + "</td><td>" +
          (r.thumbnail_png.empty() ? std::string("-")
                                   : "<a href=\"" + HtmlEscape(link) + "\"><img alt=\"" + HtmlEscape(r.run_id) +
                                         "\" src=\"data:image/png;base64," + Base64(r.thumbnail_png) + "\"></a>") +

@@ -89,5 +89,19 @@ TEST_F(PerceivedTwinTest, CliValidatesAFramesPlanWithMonteCarloAndRefusesBadFlag
   }
 }
 
+// `plan --frames --validate`: the returned plan records its validation in the perceived twin; a
+// bar no candidate can pass (lower bound >= 1 from 2 runs) leaves no plan (exit 1, no file).
+TEST_F(PerceivedTwinTest, PlanValidateRecordsTheValidationOrReturnsNoPlan) {
+  const std::string base = "plan --planner diffusion --scenario 1 --frames " + dir_ + "/frames --threads 1 --validate ";
+  const RunResult ok = RunTwinpick(base + "--validate-trials 2 --min-success 0 --max-validations 2 --out " + dir_ + "/validated.json");
+  ASSERT_EQ(ok.exit_code, 0) << ok.output;
+  const std::string plan = testing::ReadText(dir_ + "/validated.json");
+  EXPECT_NE(plan.find("perceived twin of " + dir_ + "/frames: plan "), std::string::npos) << plan.substr(0, 2000);
+  const RunResult none = RunTwinpick(base + "--validate-trials 2 --min-success 1 --max-validations 2 --out " + dir_ + "/never.json");
+  EXPECT_EQ(none.exit_code, 1) << none.output;
+  EXPECT_NE(none.output.find("turned down"), std::string::npos) << none.output;
+  EXPECT_FALSE(fs::exists(dir_ + "/never.json"));
+}
+
 }  // namespace
 }  // namespace twinpick

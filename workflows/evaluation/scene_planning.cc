@@ -59,6 +59,28 @@ struct CandidateValidator {
   }
 };
 
+// Validate-before-execute attached to one planning request: the perceived twin (its meshes in a
+// private folder, removed with the hook) and the validator the planner calls for each candidate.
+class ValidationHook {
+ public:
+  const std::string& MeshFolder() const { return meshes_.path; }
+  void Attach(PerceivedTwin twin, const PlanValidationOptions& options, std::ostream& log,
+              planner::pickplace::PickPlaceRequest* request) {
+    twin_ = std::make_unique<PerceivedTwin>(std::move(twin));
+    validator_ = std::make_unique<CandidateValidator>(CandidateValidator{options, *twin_, log});
+    request->accept_plan = [this](const twinpick::JointTrajectory& plan, std::string* why) { return (*validator_)(plan, why); };
+  }
+  // meta.validation ("" when no validator was attached).
+  std::string Summary(bool ok, int rejections, const std::string& where) const {
+    return validator_ ? validator_->Summary(ok, rejections, where) : "";
+  }
+
+ private:
+  TempFolder meshes_{"twinpick-perceived"};
+  std::unique_ptr<PerceivedTwin> twin_;
+  std::unique_ptr<CandidateValidator> validator_;
+};
+
 }  // namespace
 
 namespace {
@@ -198,9 +220,7 @@ ScenePlan PlanScene(const std::string& planner, const twin::Scene& scene, const 
     planner::pickplace::PickPlaceRequest request =
         MakeSensorRequest(capture.frames, capture.target, cell, networks.get(), options.planner);
     // Validate before returning: the perceived twin of this very capture.
-    std::unique_ptr<TempFolder> meshes;
-    std::unique_ptr<PerceivedTwin> perceived;
-    std::unique_ptr<CandidateValidator> validator;
+    std::unique_ptr<ValidationHook> hook;
     std::ostringstream quiet;
     if (options.validation.enabled) {
       t0 = Clock::now();
@@ -208,15 +228,13 @@ ScenePlan PlanScene(const std::string& planner, const twin::Scene& scene, const 
       spec.mask_label = capture.target_label;
       spec.X_WO = capture.target.X_WO;
       spec.upright_axis_O = capture.target.upright_axis_O;
-      meshes = std::make_unique<TempFolder>("twinpick-perceived");
-      perceived = std::make_unique<PerceivedTwin>(
-          BuildPerceivedTwinFromFrame(capture.labelled_frame, spec, cell, meshes->path, "the cam_pick capture"));
-      validator = std::make_unique<CandidateValidator>(CandidateValidator{options.validation, *perceived, quiet});
-      request.accept_plan = [&validator](const twinpick::JointTrajectory& plan, std::string* why) { return (*validator)(plan, why); };
+      hook = std::make_unique<ValidationHook>();
+      hook->Attach(BuildPerceivedTwinFromFrame(capture.labelled_frame, spec, cell, hook->MeshFolder(), "the cam_pick capture"),
+                   options.validation, quiet, &request);
       meta.timings_s["perceived_twin"] = Since(t0);
     }
     const auto r = planner::pickplace::MakePickPlacePlanner(planner)->Plan(request);
-    if (validator) meta.validation = validator->Summary(r.ok, r.validation_rejections, "the cam_pick capture");
+    if (hook) meta.validation = hook->Summary(r.ok, r.validation_rejections, "the cam_pick capture");
     FillFromPlannerResult(r, &out);
     out.frames = std::move(capture.frames);
     out.target = capture.target;
@@ -260,15 +278,12 @@ ScenePlan PlanFromFrames(const std::string& planner_name, int scenario, const st
   planner::pickplace::TargetPoseEstimate estimate{target.X_WO, target.upright_axis_O};
   auto request = MakeSensorRequest(frames, estimate, cell, networks.get(), options.planner);
   // Validate before returning: the perceived twin of the same frames, built once.
-  std::unique_ptr<TempFolder> meshes;
-  std::unique_ptr<PerceivedTwin> perceived;
-  std::unique_ptr<CandidateValidator> validator;
+  std::unique_ptr<ValidationHook> hook;
   std::ostringstream quiet;
   if (validation.enabled) {
-    meshes = std::make_unique<TempFolder>("twinpick-perceived");
-    perceived = std::make_unique<PerceivedTwin>(BuildPerceivedTwin(frames_dir, scenario, meshes->path));
-    validator = std::make_unique<CandidateValidator>(CandidateValidator{validation, *perceived, progress ? *progress : quiet});
-    request.accept_plan = [&validator](const twinpick::JointTrajectory& plan, std::string* why) { return (*validator)(plan, why); };
+    hook = std::make_unique<ValidationHook>();
+    hook->Attach(BuildPerceivedTwin(frames_dir, scenario, hook->MeshFolder()), validation, progress ? *progress : quiet,
+                 &request);
   }
   const auto r = planner::pickplace::MakePickPlacePlanner(planner_name)->Plan(request);
   // The plan file: no scene model is known (model_hash empty; replay it with --scene).
@@ -279,7 +294,7 @@ ScenePlan PlanFromFrames(const std::string& planner_name, int scenario, const st
   meta.target_object = static_cast<int>(target.mask_label) - 1;
   meta.world = "sensors: frames " + frames_dir;
   meta.timings_s["networks_load"] = load_s;
-  if (validator) meta.validation = validator->Summary(r.ok, r.validation_rejections, frames_dir);
+  if (hook) meta.validation = hook->Summary(r.ok, r.validation_rejections, frames_dir);
   FillFromPlannerResult(r, &out);
   return out;
 }

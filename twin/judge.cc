@@ -89,13 +89,15 @@ Verdict JudgeOutcome(const mjModel& m, const mjData& d, const CellIndex& idx, co
   // Drops: while the gripper is commanded closed and the object has been lifted, its
   // position in the TCP frame must not drift by more than drop_slip_m; or it left the table.
   const double z0 = execution.samples.empty() ? p_WO.z() : execution.samples.front().X_WO[task.target_object].p_m[2];
-  bool held = false;
+  bool held = false, ever_lifted = false;
+  double t_first_close_s = -1.0;  // first sample with the gripper commanded closed
   Eigen::Vector3d p_TO_at_lift = Eigen::Vector3d::Zero();
   for (const auto& s : execution.samples) {
     const Eigen::Vector3d p_WOs = ToVec(s.X_WO[task.target_object].p_m);
     const Eigen::Vector3d p_TO = ToQuat(s.X_WT.quat_wxyz).conjugate() * (p_WOs - ToVec(s.X_WT.p_m));
     if (s.gripper_cmd < 0.5) { held = false; continue; }
-    if (!held && p_WOs.z() > z0 + options.lift_detect_m) { held = true; p_TO_at_lift = p_TO; }
+    if (t_first_close_s < 0) t_first_close_s = s.t_s;
+    if (!held && p_WOs.z() > z0 + options.lift_detect_m) { held = true; ever_lifted = true; p_TO_at_lift = p_TO; }
     if (held && (p_TO - p_TO_at_lift).norm() > options.drop_slip_m) v.dropped = true;
   }
   if (p_WO.z() < -0.05) v.dropped = true;
@@ -140,7 +142,17 @@ Verdict JudgeOutcome(const mjModel& m, const mjData& d, const CellIndex& idx, co
   };
   if (execution.diverged) failures.push_back("simulation diverged (bad accelerations)");
   if (v.dropped) failures.push_back("object dropped during transport");
-  if (!v.on_rack) failures.push_back("object is not resting on the rack");
+  if (!v.on_rack) {
+    // Say why when the log shows it: never grasped, or grasped and never lifted.
+    std::ostringstream why;
+    why << "object is not resting on the rack";
+    const bool logged = !execution.samples.empty();
+    if (logged && t_first_close_s < 0) why << ": the gripper never closed";
+    if (logged && t_first_close_s >= 0 && !ever_lifted)
+      why << ": it was never lifted (the gripper closed at t = " << t_first_close_s << " s; the object rose less than "
+          << options.lift_detect_m * 1000.0 << " mm while it was closed)";
+    failures.push_back(why.str());
+  }
   if (v.tilt_deg > options.max_tilt_deg) failures.push_back(fmt("object tipped: tilt", v.tilt_deg, "deg", options.max_tilt_deg));
   if (v.place_error_m > options.max_place_error_m) failures.push_back(fmt("object off target: horizontal error", v.place_error_m, "m", options.max_place_error_m));
   if (v.touching_gripper) failures.push_back("object still touches the gripper after release");

@@ -12,13 +12,14 @@ namespace twinpick::twin {
 namespace {
 
 // Put a 6 cm x 10 cm cylinder where pos/quat say, hold the arm at ready, judge the outcome.
-Verdict JudgeStill(const std::string& pos, const std::string& quat) {
+Verdict JudgeStill(const std::string& pos, const std::string& quat, double gripper = 0.0) {
   auto m = testing::CellWith(testing::CylinderObjectXml(0, 0.03, 0.10, 0.4, pos, quat));
   auto d = MakeData(*m);
   const CellIndex idx = CellIndex::Resolve(*m);
   mj_forward(m.get(), d.get());
   TrajectoryPoint p;
   p.q_rad = planner::ReadyConfiguration();
+  p.gripper = gripper;
   JointTrajectory hold = {p, p};
   hold[1].t_s = 0.5;
   ExecutorOptions options;
@@ -68,6 +69,16 @@ TEST(Judge, LeftOnTheTableFails) {
   EXPECT_FALSE(v.success);
   EXPECT_FALSE(v.on_rack);
   EXPECT_NE(v.reason.find("not resting on the rack"), std::string::npos) << v.reason;
+}
+
+TEST(Judge, SaysWhetherTheGripperClosedAndTheObjectWasLifted) {
+  const Verdict open = JudgeStill("0.55 0.15 0.0005", "1 0 0 0");
+  EXPECT_NE(open.reason.find("the gripper never closed"), std::string::npos) << open.reason;
+  const Verdict closed = JudgeStill("0.55 0.15 0.0005", "1 0 0 0", 1.0);
+  EXPECT_NE(closed.reason.find("not resting on the rack: it was never lifted (the gripper closed at t = 0 s"),
+            std::string::npos)
+      << closed.reason;
+  EXPECT_FALSE(closed.on_rack);
 }
 
 TEST(Judge, TiltMeasuresTheUprightAxis) {

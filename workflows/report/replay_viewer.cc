@@ -49,7 +49,7 @@ std::string ReplayViewerHtml(const nlohmann::json& replay_data) {
        "<span id=\"replay-clock\"></span><span id=\"replay-phase\"></span>"
        "<label><input id=\"replay-collision\" type=\"checkbox\"> collision shapes</label></div>\n"
        "<div id=\"replay-markers\"></div>\n"
-       "<p><small>Drag to orbit, right-drag to pan, wheel to zoom. Markers: <span style=\"color:#1f77b4\">&#9632;</span> "
+       "<p><small>Drag to orbit, right-drag to pan, wheel to zoom; with the viewer focused, space plays/pauses and the arrow keys step a frame (shift: a second). Markers: <span style=\"color:#1f77b4\">&#9632;</span> "
        "gripper closes, <span style=\"color:#17becf\">&#9632;</span> opens, <span style=\"color:#ff7f0e\">&#9632;</span> "
        "closest clearance, <span style=\"color:#d62728\">&#9632;</span> failed check; click one to jump there. "
        "The closest pair is tinted orange.";

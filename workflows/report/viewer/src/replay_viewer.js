@@ -167,7 +167,7 @@ function start() {
   const speedSelect = root.querySelector('#replay-speed');
   const phaseLabel = root.querySelector('#replay-phase');
   const collisionToggle = root.querySelector('#replay-collision');
-  const t0 = times[0], t1 = times[nFrames - 1];
+  const t0 = times[0], t1 = times[nFrames - 1], span = Math.max(t1 - t0, 1e-6);
   slider.min = t0; slider.max = t1; slider.step = 0.01;
   let current = t0, playing = false, lastWall = 0;
 
@@ -199,8 +199,8 @@ function start() {
   for (const p of data.phases) {
     const band = document.createElement('div');
     band.className = 'phase-band phase-' + p.name;
-    band.style.left = (100 * (p.t0 - t0) / (t1 - t0)) + '%';
-    band.style.width = (100 * (p.t1 - p.t0) / (t1 - t0)) + '%';
+    band.style.left = (100 * (p.t0 - t0) / span) + '%';
+    band.style.width = (100 * (p.t1 - p.t0) / span) + '%';
     band.title = p.name + ' ' + fmt(p.t0) + '–' + fmt(p.t1);
     band.textContent = p.name;
     track.appendChild(band);
@@ -210,7 +210,7 @@ function start() {
     b.className = 'marker marker-' + mk.kind;
     b.dataset.kind = mk.kind;
     b.dataset.t = mk.t;
-    b.style.left = (100 * (Math.min(t1, Math.max(t0, mk.t)) - t0) / (t1 - t0)) + '%';
+    b.style.left = (100 * (Math.min(t1, Math.max(t0, mk.t)) - t0) / span) + '%';
     b.title = mk.label + ' (t = ' + fmt(mk.t) + ')';
     b.addEventListener('click', () => { playing = false; playButton.textContent = 'Play'; setTime(mk.t); });
     track.appendChild(b);
@@ -233,6 +233,17 @@ function start() {
   slider.addEventListener('input', () => { playing = false; playButton.textContent = 'Play'; setTime(Number(slider.value)); });
   collisionToggle.addEventListener('change', () => { for (const m of collisionParts) m.visible = collisionToggle.checked; render(); });
   controls.addEventListener('change', render);
+  // Keys over the viewer: space plays/pauses, arrows step one frame (shift: one second).
+  root.tabIndex = 0;
+  root.addEventListener('keydown', (e) => {
+    if (e.key === ' ') { playButton.click(); e.preventDefault(); }
+    if (e.key === 'ArrowLeft' || e.key === 'ArrowRight') {
+      const k = frameAt(current) + (e.key === 'ArrowRight' ? 1 : -1);
+      playing = false; playButton.textContent = 'Play';
+      setTime(e.shiftKey ? current + (e.key === 'ArrowRight' ? 1 : -1) : times[Math.min(nFrames - 1, Math.max(0, k))]);
+      e.preventDefault();
+    }
+  });
 
   // Start at #t=<seconds> when the address asks for it (links to a moment, tests), else at the start.
   const hash = /(?:^#|&)t=([0-9.]+)/.exec(window.location.hash);

@@ -1,5 +1,6 @@
 #include "workflows/report/replay_scene.h"
 
+#include <algorithm>
 #include <cstring>
 #include <map>
 #include <unordered_map>
@@ -119,81 +120,75 @@ std::string BodyOfSweepName(const mjModel& m, const std::string& name) {
   return "";
 }
 
-json BuildReplayScene(const twin::Scene& scene, const ReplayContent& content) {
-  twin::ModelPtr model = twin::LoadSceneModel(scene, twin::MjcfDir());
-  const mjModel& m = *model;
-  const twin::CellIndex idx = twin::CellIndex::Resolve(m);
-  json out = {{"schema", "twinpick.replay"}, {"version", 1}};
+namespace {
 
-  // Bodies (world left out: parent -1) and their joints; every joint value is one channel.
+// The body tree (world left out: parent -1) with each body's joint; every joint value is one
+// channel, whose qpos address goes into channel_qpos.
+json BodiesJson(const mjModel& m, std::vector<int>* channel_qpos) {
   json bodies = json::array();
-  std::vector<int> channel_qpos;  // qpos address per channel
   for (int b = 1; b < m.nbody; ++b) {
     json jb = {{"name", mj_id2name(&m, mjOBJ_BODY, b)}, {"parent", m.body_parentid[b] - 1},
                {"pos", Arr(m.body_pos + 3 * b, 3)}, {"quat", Arr(m.body_quat + 4 * b, 4)}, {"joint", nullptr}};
-    if (m.body_jntnum[b] == 1) {
-      const int j = m.body_jntadr[b];
-      if (m.jnt_type[j] == mjJNT_HINGE) {
-        jb["joint"] = {{"type", "hinge"}, {"axis", Arr(m.jnt_axis + 3 * j, 3)}, {"pos", Arr(m.jnt_pos + 3 * j, 3)},
-                       {"channel", channel_qpos.size()}};
-        channel_qpos.push_back(m.jnt_qposadr[j]);
-      } else if (m.jnt_type[j] == mjJNT_FREE) {
-        jb["joint"] = {{"type", "free"}, {"channel", channel_qpos.size()}};
-        for (int k = 0; k < 7; ++k) channel_qpos.push_back(m.jnt_qposadr[j] + k);
-      }
+    const int j = m.body_jntnum[b] == 1 ? m.body_jntadr[b] : -1;
+    if (j >= 0 && m.jnt_type[j] == mjJNT_HINGE) {
+      jb["joint"] = {{"type", "hinge"}, {"axis", Arr(m.jnt_axis + 3 * j, 3)}, {"pos", Arr(m.jnt_pos + 3 * j, 3)},
+                     {"channel", channel_qpos->size()}};
+      channel_qpos->push_back(m.jnt_qposadr[j]);
+    } else if (j >= 0 && m.jnt_type[j] == mjJNT_FREE) {
+      jb["joint"] = {{"type", "free"}, {"channel", channel_qpos->size()}};
+      for (int k = 0; k < 7; ++k) channel_qpos->push_back(m.jnt_qposadr[j] + k);
     }
     bodies.push_back(jb);
   }
-  out["bodies"] = bodies;
+  return bodies;
+}
 
-  // Geometry: the cell's and the objects' geoms; the robot's collision geoms (shown on demand);
-  // the robot's visual meshes.
-  json parts = json::array(), meshes = json::array();
-  std::unordered_map<int, int> mesh_index;  // MuJoCo mesh id -> viewer mesh
-  for (int g = 0; g < m.ngeom; ++g) {
-    const char* kind = KindOf(m.geom_type[g]);
-    const int b = m.geom_bodyid[g];
-    if (!kind || m.geom_rgba[4 * g + 3] == 0.0f || m.geom_group[g] > 2) continue;
-    const bool robot = idx.IsRobotBody(m, b);
-    const float* rgba = m.geom_matid[g] >= 0 ? m.mat_rgba + 4 * m.geom_matid[g] : m.geom_rgba + 4 * g;
-    json part = {{"body", b - 1}, {"kind", kind}, {"size", Arr(m.geom_size + 3 * g, 3)}, {"pos", Arr(m.geom_pos + 3 * g, 3)},
-                 {"quat", Arr(m.geom_quat + 4 * g, 4)}, {"rgba", {rgba[0], rgba[1], rgba[2], robot ? 0.55f : rgba[3]}},
-                 {"role", robot ? "robot_collision" : "cell"}, {"name", mj_id2name(&m, mjOBJ_GEOM, g) ? mj_id2name(&m, mjOBJ_GEOM, g) : ""}};
-    if (m.geom_type[g] == mjGEOM_MESH) {
-      const int mesh = m.geom_dataid[g];
-      if (!mesh_index.count(mesh)) {
-        std::vector<float> xyz(m.mesh_vert + 3 * m.mesh_vertadr[mesh], m.mesh_vert + 3 * (m.mesh_vertadr[mesh] + m.mesh_vertnum[mesh]));
-        std::vector<std::uint32_t> tri(m.mesh_face + 3 * m.mesh_faceadr[mesh],
-                                       m.mesh_face + 3 * (m.mesh_faceadr[mesh] + m.mesh_facenum[mesh]));
-        mesh_index[mesh] = static_cast<int>(meshes.size());
-        meshes.push_back(MeshJson(mj_id2name(&m, mjOBJ_MESH, mesh), std::move(xyz), std::move(tri)));
-      }
-      part["mesh"] = mesh_index[mesh];
+// One drawn MuJoCo geom in its body frame (its mesh appended to meshes once); null when not drawn.
+json GeomPart(const mjModel& m, const twin::CellIndex& idx, int g, json* meshes, std::unordered_map<int, int>* mesh_index) {
+  const char* kind = KindOf(m.geom_type[g]);
+  const int b = m.geom_bodyid[g];
+  if (!kind || m.geom_rgba[4 * g + 3] == 0.0f || m.geom_group[g] > 2) return nullptr;
+  const bool robot = idx.IsRobotBody(m, b);
+  const bool object = std::find(idx.object_bodies.begin(), idx.object_bodies.end(), b) != idx.object_bodies.end();
+  const float* rgba = m.geom_matid[g] >= 0 ? m.mat_rgba + 4 * m.geom_matid[g] : m.geom_rgba + 4 * g;
+  const char* name = mj_id2name(&m, mjOBJ_GEOM, g);
+  json part = {{"body", b - 1}, {"kind", kind}, {"size", Arr(m.geom_size + 3 * g, 3)}, {"pos", Arr(m.geom_pos + 3 * g, 3)},
+               {"quat", Arr(m.geom_quat + 4 * g, 4)}, {"rgba", {rgba[0], rgba[1], rgba[2], robot ? 0.55f : rgba[3]}},
+               {"role", robot ? "robot_collision" : object ? "object" : "cell"}, {"name", name ? name : ""}};
+  if (m.geom_type[g] == mjGEOM_MESH) {
+    const int mesh = m.geom_dataid[g];
+    if (!mesh_index->count(mesh)) {
+      const float* v = m.mesh_vert + 3 * m.mesh_vertadr[mesh];
+      const int* f = m.mesh_face + 3 * m.mesh_faceadr[mesh];
+      (*mesh_index)[mesh] = static_cast<int>(meshes->size());
+      meshes->push_back(MeshJson(mj_id2name(&m, mjOBJ_MESH, mesh), std::vector<float>(v, v + 3 * m.mesh_vertnum[mesh]),
+                                 std::vector<std::uint32_t>(f, f + 3 * m.mesh_facenum[mesh])));
     }
-    if (!robot && std::find(idx.object_bodies.begin(), idx.object_bodies.end(), b) != idx.object_bodies.end())
-      part["role"] = "object";
-    parts.push_back(part);
+    part["mesh"] = (*mesh_index)[mesh];
   }
-  for (const twin::RobotVisualPart& v : twin::RobotVisualParts()) {
-    const int b = mj_name2id(&m, mjOBJ_BODY, v.body.c_str());
-    if (b < 0) continue;
-    std::vector<float> xyz;
-    std::vector<std::uint32_t> tri;
-    for (const auto& p : v.mesh_B.vertices_m) xyz.insert(xyz.end(), {float(p.x()), float(p.y()), float(p.z())});
-    for (const auto& f : v.mesh_B.faces) tri.insert(tri.end(), {std::uint32_t(f[0]), std::uint32_t(f[1]), std::uint32_t(f[2])});
-    parts.push_back({{"body", b - 1}, {"kind", "mesh"}, {"mesh", meshes.size()}, {"size", {0, 0, 0}}, {"pos", {0, 0, 0}},
-                     {"quat", {1, 0, 0, 0}}, {"rgba", {v.rgba[0], v.rgba[1], v.rgba[2], v.rgba[3]}}, {"role", "robot"},
-                     {"name", v.name}});
-    meshes.push_back(MeshJson(v.name, std::move(xyz), std::move(tri)));
-  }
-  out["parts"] = parts;
-  out["meshes"] = meshes;
+  return part;
+}
 
-  // Frames: the samples thinned to max_rate_hz (the last one always kept), posed, their joint values.
-  twin::LoggedStatePoser poser(m, idx);
+// One robot visual part (twin/robot_visual_meshes.h) in its body frame, its mesh appended.
+json VisualPart(const mjModel& m, const twin::RobotVisualPart& v, json* meshes) {
+  const int b = mj_name2id(&m, mjOBJ_BODY, v.body.c_str());
+  if (b < 0) return nullptr;
+  std::vector<float> xyz;
+  std::vector<std::uint32_t> tri;
+  for (const auto& p : v.mesh_B.vertices_m) xyz.insert(xyz.end(), {float(p.x()), float(p.y()), float(p.z())});
+  for (const auto& f : v.mesh_B.faces) tri.insert(tri.end(), {std::uint32_t(f[0]), std::uint32_t(f[1]), std::uint32_t(f[2])});
+  json part = {{"body", b - 1}, {"kind", "mesh"}, {"mesh", meshes->size()}, {"size", {0, 0, 0}}, {"pos", {0, 0, 0}},
+               {"quat", {1, 0, 0, 0}}, {"rgba", {v.rgba[0], v.rgba[1], v.rgba[2], v.rgba[3]}}, {"role", "robot"},
+               {"name", v.name}};
+  meshes->push_back(MeshJson(v.name, std::move(xyz), std::move(tri)));
+  return part;
+}
+
+// The samples thinned to max_rate_hz (the last one always kept), posed, their channel values.
+void Frames(const mjModel& m, const twin::CellIndex& idx, const ReplayContent& content, const std::vector<int>& channel_qpos,
+            std::vector<float>* times, std::vector<float>* frames) {
+  const twin::LoggedStatePoser poser(m, idx);
   twin::DataPtr d = twin::MakeData(m);
-  mj_forward(&m, d.get());
-  std::vector<float> times, frames;
   double next_t = content.samples.empty() ? 0.0 : content.samples.front().t_s;
   const double period = 1.0 / content.max_rate_hz;
   for (size_t i = 0; i < content.samples.size(); ++i) {
@@ -201,19 +196,46 @@ json BuildReplayScene(const twin::Scene& scene, const ReplayContent& content) {
     if (s.t_s < next_t - 1e-9 && i + 1 != content.samples.size()) continue;
     next_t = std::max(next_t + period, s.t_s);  // on a grid: 50 Hz in -> 30 Hz out on average
     poser.Apply(s, *d);
-    times.push_back(static_cast<float>(s.t_s));
-    for (int a : channel_qpos) frames.push_back(static_cast<float>(d->qpos[a]));
+    times->push_back(static_cast<float>(s.t_s));
+    for (int a : channel_qpos) frames->push_back(static_cast<float>(d->qpos[a]));
   }
+}
+
+}  // namespace
+
+json BuildReplayScene(const twin::Scene& scene, const ReplayContent& content) {
+  twin::ModelPtr model = twin::LoadSceneModel(scene, twin::MjcfDir());
+  const mjModel& m = *model;
+  const twin::CellIndex idx = twin::CellIndex::Resolve(m);
+  json out = {{"schema", "twinpick.replay"}, {"version", 1}};
+
+  // The body tree and its joint channels.
+  std::vector<int> channel_qpos;
+  out["bodies"] = BodiesJson(m, &channel_qpos);
+
+  // Geometry: the cell's and the objects' geoms, the robot's collision geoms (shown on demand)
+  // and the robot's visual meshes.
+  json parts = json::array(), meshes = json::array();
+  std::unordered_map<int, int> mesh_index;  // MuJoCo mesh id -> viewer mesh
+  for (int g = 0; g < m.ngeom; ++g)
+    if (json part = GeomPart(m, idx, g, &meshes, &mesh_index); !part.is_null()) parts.push_back(part);
+  for (const twin::RobotVisualPart& v : twin::RobotVisualParts())
+    if (json part = VisualPart(m, v, &meshes); !part.is_null()) parts.push_back(part);
+  out["parts"] = parts;
+  out["meshes"] = meshes;
+
+  // Frames.
+  std::vector<float> times, frames;
+  Frames(m, idx, content, channel_qpos, &times, &frames);
   out["channels"] = channel_qpos.size();
   out["times"] = Base64Of(times);
   out["frames"] = Base64Of(frames);
 
-  // The TCP (a site of gripper_base) for the state read-out; the overview camera's view.
+  // The TCP (a site of gripper_base) for the state read-out; the overview camera's view at rest.
   out["tcp"] = {{"body", m.site_bodyid[idx.tcp_site] - 1}, {"pos", Arr(m.site_pos + 3 * idx.tcp_site, 3)}};
-  mj_kinematics(&m, d.get());
-  const int cam = idx.overview_camera;
-  const int target = m.cam_targetbodyid[cam];
+  twin::DataPtr d = twin::MakeData(m);
   mj_forward(&m, d.get());
+  const int cam = idx.overview_camera, target = m.cam_targetbodyid[cam];
   out["camera"] = {{"eye", Arr(d->cam_xpos + 3 * cam, 3)},
                    {"target", target >= 0 ? Arr(d->xpos + 3 * target, 3) : json::array({0.5, 0.0, 0.1})}};
 
@@ -223,11 +245,9 @@ json BuildReplayScene(const twin::Scene& scene, const ReplayContent& content) {
   for (const auto& mk : content.markers) markers.push_back({{"t", mk.t_s}, {"kind", mk.kind}, {"label", mk.label}});
   out["phases"] = phases;
   out["markers"] = markers;
-  if (content.closest.t_s >= 0)
-    out["closest"] = {{"body_a", content.closest.body_a}, {"body_b", content.closest.body_b}, {"t", content.closest.t_s},
-                      {"label", content.closest.label}};
-  else
-    out["closest"] = nullptr;
+  out["closest"] = content.closest.t_s < 0 ? json(nullptr)
+                                           : json{{"body_a", content.closest.body_a}, {"body_b", content.closest.body_b},
+                                                  {"t", content.closest.t_s}, {"label", content.closest.label}};
   return out;
 }
 

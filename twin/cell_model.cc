@@ -130,6 +130,13 @@ CellIndex CellIndex::Resolve(const mjModel& m) {
   }
   for (int b = 1; b < m.nbody; ++b)
     if (idx.IsRobotBody(m, b)) idx.robot_bodies.push_back(b);
+  // The finger joints (logged for the replay); a model without them keeps -1.
+  const char* kFingerJoints[8] = {"gripper_left_driver",  "gripper_left_coupler",  "gripper_left_spring_link",  "gripper_left_follower",
+                                  "gripper_right_driver", "gripper_right_coupler", "gripper_right_spring_link", "gripper_right_follower"};
+  for (int k = 0; k < 8; ++k) {
+    const int j = mj_name2id(&m, mjOBJ_JOINT, kFingerJoints[k]);
+    idx.finger_qpos[k] = j >= 0 ? m.jnt_qposadr[j] : -1;
+  }
   return idx;
 }
 

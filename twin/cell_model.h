@@ -27,6 +27,9 @@ struct CellIndex {
   std::array<int, 7> arm_dof{};       // dof (qvel) addresses of the arm joints
   std::array<int, 7> arm_actuator{};  // actuator ids
   int gripper_actuator = -1;
+  // qpos of the 2F-85's joints: left driver, coupler, spring link, follower, then the right ones
+  // (-1 in a model without them).
+  std::array<int, 8> finger_qpos{-1, -1, -1, -1, -1, -1, -1, -1};
   int tcp_site = -1;
   int flange_site = -1;
   int left_pad_geom = -1;

@@ -42,6 +42,8 @@ ExecutedSample MakeSample(const mjModel& m, const mjData& d, const CellIndex& id
   }
   s.gripper_cmd = gripper_cmd;
   s.gripper_opening_m = GripperOpeningM(m, d, idx);
+  s.has_finger_q = idx.finger_qpos[0] >= 0;
+  for (int k = 0; k < 8 && s.has_finger_q; ++k) s.finger_q_rad[k] = d.qpos[idx.finger_qpos[k]];
   s.X_WT = SitePose(d, idx.tcp_site);
   for (int b : idx.object_bodies) s.X_WO.push_back(BodyPose(d, b));
   return s;

@@ -69,7 +69,11 @@ double LoggedStatePoser::DriverAngleForOpening(double opening_m) const {
 void LoggedStatePoser::Apply(const ExecutedSample& sample, mjData& d) const {
   // Arm, fingers, then every object's free joint (position, quaternion w x y z).
   for (int j = 0; j < 7; ++j) d.qpos[idx_.arm_qpos[j]] = sample.q_rad[j];
-  SetFingers(DriverAngleForOpening(sample.gripper_opening_m), d);
+  if (sample.has_finger_q && idx_.finger_qpos[0] >= 0) {
+    for (int k = 0; k < 8; ++k) d.qpos[idx_.finger_qpos[k]] = sample.finger_q_rad[k];  // logged since issue 16
+  } else {
+    SetFingers(DriverAngleForOpening(sample.gripper_opening_m), d);  // older logs: the pinch with that opening
+  }
   for (size_t i = 0; i < object_qpos_.size() && i < sample.X_WO.size(); ++i) {
     if (object_qpos_[i] < 0) continue;
     mjtNum* q = d.qpos + object_qpos_[i];

@@ -15,10 +15,11 @@ class LoggedStatePoser {
   // m: the scene model the run was recorded in (or a drawing copy with the same bodies).
   LoggedStatePoser(const mjModel& m, const CellIndex& idx);
 
-  // qpos of d from the sample, then mj_kinematics. The log holds the pads' opening, not the
-  // finger joints: the fingers are posed as the parallel pinch (driver = spring link = theta,
-  // follower = -theta, coupler on its stop) with the theta that gives that opening, which is
-  // exact before the fingers touch and within a few degrees in a wrap grasp.
+  // qpos of d from the sample, then mj_kinematics. The fingers take the logged finger joints;
+  // a log from before issue 16 holds only the pads' opening, and the fingers are then posed as
+  // the parallel pinch (driver = spring link = theta, follower = -theta, coupler on its stop)
+  // with the theta that gives that opening: exact before the fingers touch, within a few
+  // degrees in a wrap grasp.
   void Apply(const ExecutedSample& sample, mjData& d) const;
 
   // The finger angle theta [rad] for an opening [m] (clamped to the stroke).

@@ -36,6 +36,10 @@ struct ExecutedSample {
   std::array<double, 7> qd_rad_s{};
   double gripper_cmd = 0.0;       // command in [0, 1]
   double gripper_opening_m = 0.0; // measured distance between the pads' inner faces
+  // The 2F-85's joints [rad] (left driver, coupler, spring link, follower, then right), for the
+  // 3D replay; absent (has_finger_q false) in logs written before issue 16.
+  bool has_finger_q = false;
+  std::array<double, 8> finger_q_rad{};
   PoseWxyz X_WT;                  // TCP pose
   std::vector<PoseWxyz> X_WO;     // every scene object's pose, in scene order
 };

@@ -91,13 +91,15 @@ json ExecutedToJson(const std::vector<ExecutedSample>& executed, const JsonWrite
     json objects = json::array();
     for (std::size_t k = 0; k < s.X_WO.size(); ++k)
       objects.push_back(w.Pose(s.X_WO[k], p + ".X_WO[" + std::to_string(k) + "]"));
-    out.push_back(json{{"t_s", w.Num(s.t_s, p, "t_s")},
-                       {"q_rad", w.Arr(s.q_rad, p, "q_rad")},
-                       {"qd_rad_s", w.Arr(s.qd_rad_s, p, "qd_rad_s")},
-                       {"gripper_cmd", w.Num(s.gripper_cmd, p, "gripper_cmd")},
-                       {"gripper_opening_m", w.Num(s.gripper_opening_m, p, "gripper_opening_m")},
-                       {"X_WT", w.Pose(s.X_WT, p + ".X_WT")},
-                       {"X_WO", objects}});
+    json e{{"t_s", w.Num(s.t_s, p, "t_s")},
+           {"q_rad", w.Arr(s.q_rad, p, "q_rad")},
+           {"qd_rad_s", w.Arr(s.qd_rad_s, p, "qd_rad_s")},
+           {"gripper_cmd", w.Num(s.gripper_cmd, p, "gripper_cmd")},
+           {"gripper_opening_m", w.Num(s.gripper_opening_m, p, "gripper_opening_m")},
+           {"X_WT", w.Pose(s.X_WT, p + ".X_WT")},
+           {"X_WO", objects}};
+    if (s.has_finger_q) e["finger_q_rad"] = w.Arr(s.finger_q_rad, p, "finger_q_rad");
+    out.push_back(std::move(e));
   }
   return out;
 }
@@ -329,13 +331,15 @@ std::vector<ExecutedSample> ExecutedFromJson(const json& v, const JsonReader& r)
     const std::string p = "executed[" + std::to_string(i) + "]";
     const json& e = v[i];
     r.RequireObject(e, p);
-    r.OnlyKeys(e, {"t_s", "q_rad", "qd_rad_s", "gripper_cmd", "gripper_opening_m", "X_WT", "X_WO"}, p);
+    r.OnlyKeys(e, {"t_s", "q_rad", "qd_rad_s", "gripper_cmd", "gripper_opening_m", "finger_q_rad", "X_WT", "X_WO"}, p);
     ExecutedSample& s = out[i];
     s.t_s = r.Double(r.Req(e, "t_s", p), p + ".t_s");
     s.q_rad = r.Fixed<7>(r.Req(e, "q_rad", p), p + ".q_rad", "wrong joint count");
     s.qd_rad_s = r.Fixed<7>(r.Req(e, "qd_rad_s", p), p + ".qd_rad_s", "wrong joint count");
     s.gripper_cmd = r.Double(r.Req(e, "gripper_cmd", p), p + ".gripper_cmd");
     s.gripper_opening_m = r.Double(r.Req(e, "gripper_opening_m", p), p + ".gripper_opening_m");
+    s.has_finger_q = e.contains("finger_q_rad");  // optional: logs before issue 16 have none
+    if (s.has_finger_q) s.finger_q_rad = r.Fixed<8>(e["finger_q_rad"], p + ".finger_q_rad", "wrong joint count (8 finger joints)");
     s.X_WT = r.Pose(r.Req(e, "X_WT", p), p + ".X_WT");
     const json& objects = r.Array(r.Req(e, "X_WO", p), p + ".X_WO");
     // Every sample logs the same objects, in scene order.

@@ -67,6 +67,8 @@ void ExpectSameLog(const TrajectoryLog& a, const TrajectoryLog& b) {
     ExpectSameArray(x.qd_rad_s, y.qd_rad_s);
     EXPECT_BITS(x.gripper_cmd, y.gripper_cmd);
     EXPECT_BITS(x.gripper_opening_m, y.gripper_opening_m);
+    EXPECT_EQ(x.has_finger_q, y.has_finger_q);
+    ExpectSameArray(x.finger_q_rad, y.finger_q_rad);
     ExpectSamePose(x.X_WT, y.X_WT);
     ASSERT_EQ(x.X_WO.size(), y.X_WO.size());
     for (std::size_t k = 0; k < x.X_WO.size(); ++k) ExpectSamePose(x.X_WO[k], y.X_WO[k]);
@@ -143,6 +145,9 @@ TrajectoryLog AwkwardLog() {
     for (double& qd : s.qd_rad_s) qd = Awkward(k++);
     s.gripper_cmd = Awkward(k++);
     s.gripper_opening_m = Awkward(k++);
+    s.has_finger_q = i % 3 != 0;  // optional: some samples without (as in logs before issue 16)
+    if (s.has_finger_q)
+      for (double& q : s.finger_q_rad) q = Awkward(k++);
     for (double& x : s.X_WT.p_m) x = Awkward(k++);
     for (double& x : s.X_WT.quat_wxyz) x = Awkward(k++);
     for (int o = 0; o < 3; ++o) {

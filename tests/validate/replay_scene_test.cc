@@ -61,11 +61,20 @@ TEST(LoggedState, PosesTheArmTheFingersAndTheObjectsAsLogged) {
     for (size_t i = 0; i < s.X_WO.size(); ++i)
       for (int k = 0; k < 3; ++k)
         worst_obj_m = std::max(worst_obj_m, std::abs(d->xpos[3 * w.idx.object_bodies[i] + k] - s.X_WO[i].p_m[k]));
-    if (s.gripper_opening_m > 0.002)  // a closed grasp on an object stops the pads: the pose is the pinch's
-      worst_opening_m = std::max(worst_opening_m, std::abs(twin::GripperOpeningM(*w.model, *d, w.idx) - s.gripper_opening_m));
+    worst_opening_m = std::max(worst_opening_m, std::abs(twin::GripperOpeningM(*w.model, *d, w.idx) - s.gripper_opening_m));
   }
   EXPECT_LT(worst_tcp_m, 1e-6);
   EXPECT_LT(worst_obj_m, 1e-6);
+  EXPECT_LT(worst_opening_m, 1e-9) << "the logged finger joints give the logged opening exactly";
+  // A log without finger joints (before issue 16): the pinch with the logged opening, within 1 mm.
+  worst_opening_m = 0;
+  for (auto s : ExecutedA()) {
+    ASSERT_TRUE(s.has_finger_q);
+    s.has_finger_q = false;
+    poser.Apply(s, *d);
+    if (s.gripper_opening_m > 0.002)  // a closed grasp on an object stops the pads: the pose is the pinch's
+      worst_opening_m = std::max(worst_opening_m, std::abs(twin::GripperOpeningM(*w.model, *d, w.idx) - s.gripper_opening_m));
+  }
   EXPECT_LT(worst_opening_m, 0.001);
 }
 

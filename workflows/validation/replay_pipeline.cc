@@ -189,7 +189,8 @@ void PrintVerdict(const ReplayOutcome& outcome, std::ostream& out) {
       << ", dropped: " << (v.dropped ? "yes" : "no") << "\n";
   for (size_t i = 0; i < v.findings.size() && i < 20; ++i) out << "  - " << v.findings[i] << "\n";
   if (v.findings.size() > 20) out << "  ... " << v.findings.size() - 20 << " more in the log\n";
-  out << "  run directory: " << outcome.run_dir << "\n";
+  out << "  run directory: " << outcome.run_dir << "\n"
+      << "  review it: twinpick report " << outcome.run_dir << "   (an HTML page with the checks and a 3D replay)\n";
 }
 
 }  // namespace twinpick::workflows

@@ -47,13 +47,16 @@ struct PageCheck {
 // One Chromium run per page: the DOM after load (--dump-dom, stdout), a screenshot, and the
 // console logged to stderr; all pages at once (Chromium's ~4 s start-up is mostly waiting).
 // pages[i] may carry a fragment ("report.html#t=2.5"); each page gets its own work folder.
-inline std::vector<PageCheck> LoadInChromium(const std::vector<std::string>& pages) {
+// extra_flags: more Chromium flags (e.g. --allow-file-access-from-files for a page that drives
+// another one in an iframe).
+inline std::vector<PageCheck> LoadInChromium(const std::vector<std::string>& pages, const std::string& extra_flags = "") {
   namespace fs = std::filesystem;
   std::vector<std::thread> runs;
   for (size_t i = 0; i < pages.size(); ++i) {
     const std::string work = chromium_detail::WorkFolder(pages[i]);
     fs::create_directories(work);
-    const std::string flags = "--headless --no-sandbox --disable-gpu --enable-unsafe-swiftshader --no-first-run --user-data-dir=" + work;
+    const std::string flags = "--headless --no-sandbox --disable-gpu --enable-unsafe-swiftshader --no-first-run " +
+                              extra_flags + " --user-data-dir=" + work;
     const size_t hash = pages[i].find('#');
     const std::string url = "file://" + fs::absolute(pages[i].substr(0, hash)).string() +
                             (hash == std::string::npos ? "" : pages[i].substr(hash));

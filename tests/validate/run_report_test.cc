@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -101,11 +102,31 @@ std::array<double, 3> ParseTcp(const std::string& dom) {
   return xyz;
 }
 
-// An attribute of the viewer's state read-out (<output id="replay-state" ...>).
-double ParseAttr(const std::string& dom, const std::string& name) {
+
+// A page that loads the report in an iframe, moves its time slider to t_s (an "input" event, as a
+// drag does) and copies the viewer's state read-out into its own <body> attributes.
+std::string SliderDriverPage(const std::string& dir, const std::string& report_name, double t_s) {
+  const std::string path = dir + "/slider_" + std::to_string(static_cast<int>(t_s * 1000)) + ".html";
+  std::ofstream(path) << "<!DOCTYPE html><html><body style=\"margin:0\"><iframe id=\"f\" src=\"" << report_name
+                      << "\" style=\"width:1260px;height:1380px;border:0\"></iframe><script>\n"
+                      << "const f = document.getElementById('f');\n"
+                      << "f.addEventListener('load', () => {\n"
+                      << "  const doc = f.contentDocument, slider = doc.getElementById('replay-slider');\n"
+                      << "  slider.value = " << t_s << "; slider.dispatchEvent(new Event('input'));\n"
+                      << "  const st = doc.getElementById('replay-state');\n"
+                      << "  document.body.dataset.ready = doc.getElementById('replay3d').dataset.ready;\n"
+                      << "  document.body.dataset.t = st.dataset.t; document.body.dataset.tcp = st.dataset.tcp;\n"
+                      << "});\n</script></body></html>\n";
+  return path;
+}
+
+// An attribute of the driver page's <body> (a copy of the viewer's state read-out).
+std::string BodyAttr(const std::string& dom, const std::string& name) {
+  const size_t body = dom.find("<body");
   const std::string key = name + "=\"";
-  const size_t p = dom.find(key, dom.find("id=\"replay-state\""));
-  return p == std::string::npos ? -1.0 : std::stod(dom.substr(p + key.size(), 24));
+  const size_t p = dom.find(key, body);
+  if (body == std::string::npos || p == std::string::npos) return "";
+  return dom.substr(p + key.size(), dom.find('"', p + key.size()) - p - key.size());
 }
 
 TEST(RunReport, TheReplaySliderMovesTheArmToTheLoggedPoses) {
@@ -114,37 +135,45 @@ TEST(RunReport, TheReplaySliderMovesTheArmToTheLoggedPoses) {
   if (!HaveChromium()) GTEST_SKIP() << "chromium not installed (apt-get install chromium): headless page checks skipped";
   const twin::TrajectoryLog log = twin::ReadLogJson(r.video_run + "/log.json");
   const double t_a = 0.5, t_b = 0.5 * log.planned.back().t_s;
-  const std::string page = r.video_run + "/report.html";
-  const auto pages = LoadInChromium({page + "#t=" + std::to_string(t_a), page + "#t=" + std::to_string(t_b)});
+  // Two pages drive the slider; a third opens the report at t_b through the address (#t=).
+  const std::vector<std::string> pages = {SliderDriverPage(r.video_run, "report.html", t_a),
+                                          SliderDriverPage(r.video_run, "report.html", t_b),
+                                          r.video_run + "/report.html#t=" + std::to_string(t_b)};
+  const auto loaded = LoadInChromium(pages, "--allow-file-access-from-files");
   std::array<std::array<double, 3>, 2> tcp{};
   for (size_t i = 0; i < 2; ++i) {
-    EXPECT_EQ(pages[i].console, "") << "console messages at page " << i;
-    ASSERT_NE(pages[i].dom.find("id=\"replay3d\" data-ready=\"yes\""), std::string::npos) << "3D replay not started";
+    EXPECT_EQ(loaded[i].console, "") << "console messages at page " << i;
+    ASSERT_EQ(BodyAttr(loaded[i].dom, "data-ready"), "yes") << "3D replay not started\n" << loaded[i].dom.substr(0, 600);
     // The drawn TCP is the log's at the frame shown (float32 joint values: well under a millimetre).
-    const double t_shown = ParseAttr(pages[i].dom, "data-t");
+    const double t_shown = std::stod(BodyAttr(loaded[i].dom, "data-t"));
     EXPECT_NEAR(t_shown, i == 0 ? t_a : t_b, 0.05);
-    tcp[i] = ParseTcp(pages[i].dom);
+    std::istringstream in(BodyAttr(loaded[i].dom, "data-tcp"));
+    in >> tcp[i][0] >> tcp[i][1] >> tcp[i][2];
     const twin::ExecutedSample* nearest = &log.executed.front();
     for (const auto& s : log.executed)
       if (std::abs(s.t_s - t_shown) < std::abs(nearest->t_s - t_shown)) nearest = &s;
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(tcp[i][k], nearest->X_WT.p_m[k], 0.002) << "page " << i << " axis " << k;
   }
+  // The address opens the same moment the slider shows.
+  EXPECT_EQ(loaded[2].console, "");
+  const std::array<double, 3> by_address = ParseTcp(loaded[2].dom);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(by_address[k], tcp[1][k], 1e-4);
   // The arm moved between the two times, on the page and on screen.
   const double moved_m = std::hypot(tcp[0][0] - tcp[1][0], tcp[0][1] - tcp[1][1], tcp[0][2] - tcp[1][2]);
   EXPECT_GT(moved_m, 0.05);
-  ASSERT_FALSE(pages[0].screenshot.empty());
-  ASSERT_FALSE(pages[1].screenshot.empty());
-  const cv::Rect canvas = CanvasRegion(pages[0].screenshot);
+  ASSERT_FALSE(loaded[0].screenshot.empty());
+  ASSERT_FALSE(loaded[1].screenshot.empty());
+  const cv::Rect canvas = CanvasRegion(loaded[0].screenshot);
   ASSERT_GT(canvas.area(), 400 * 200) << "viewer canvas not found in the screenshot";
   cv::Mat diff, changed;
-  cv::absdiff(pages[0].screenshot(canvas), pages[1].screenshot(canvas), diff);
+  cv::absdiff(loaded[0].screenshot(canvas), loaded[1].screenshot(canvas), diff);
   cv::cvtColor(diff, diff, cv::COLOR_BGR2GRAY);
   cv::threshold(diff, changed, 30, 255, cv::THRESH_BINARY);
   EXPECT_GT(cv::countNonZero(changed), 2000) << "the arm did not move on screen";
-  // Outside the canvas the page is the same (same report, only the time differs).
+  // Above the canvas the page is the same (same report, only the time differs).
   cv::Mat top;
-  cv::absdiff(pages[0].screenshot(cv::Rect(0, 0, pages[0].screenshot.cols, std::max(1, canvas.y - 2))),
-              pages[1].screenshot(cv::Rect(0, 0, pages[1].screenshot.cols, std::max(1, canvas.y - 2))), top);
+  cv::absdiff(loaded[0].screenshot(cv::Rect(0, 0, loaded[0].screenshot.cols, std::max(1, canvas.y - 2))),
+              loaded[1].screenshot(cv::Rect(0, 0, loaded[1].screenshot.cols, std::max(1, canvas.y - 2))), top);
   EXPECT_EQ(cv::countNonZero(top.reshape(1)), 0);
 }
 

@@ -1,32 +1,17 @@
 #include "twin/logged_state.h"
 
 #include <algorithm>
-#include <string>
 
 #include "common/input_error.h"
 #include "twin/gripper_state.h"
 #include "twin/mujoco_handles.h"
 
 namespace twinpick::twin {
-namespace {
-
-int JointQpos(const mjModel& m, const std::string& name) {
-  const int j = mj_name2id(&m, mjOBJ_JOINT, name.c_str());
-  if (j < 0) throw twinpick::InputError("<model>", name, "joint not found in the cell model");
-  return m.jnt_qposadr[j];
-}
-
-}  // namespace
 
 LoggedStatePoser::LoggedStatePoser(const mjModel& m, const CellIndex& idx) : m_(m), idx_(idx) {
-  // The finger joints of both sides.
-  for (const char* side : {"left", "right"}) {
-    const std::string p = std::string("gripper_") + side + "_";
-    driver_qpos_.push_back(JointQpos(m, p + "driver"));
-    coupler_qpos_.push_back(JointQpos(m, p + "coupler"));
-    spring_qpos_.push_back(JointQpos(m, p + "spring_link"));
-    follower_qpos_.push_back(JointQpos(m, p + "follower"));
-  }
+  // The finger joints (CellIndex order: left driver, coupler, spring link, follower, then right).
+  for (int k = 0; k < 8; ++k)
+    if (idx.finger_qpos[k] < 0) throw twinpick::InputError("<model>", "finger joints", "the 2F-85's joints are not in the cell model");
   // Each object's free joint.
   for (int body : idx.object_bodies)
     object_qpos_.push_back(m.body_jntnum[body] > 0 ? m.jnt_qposadr[m.body_jntadr[body]] : -1);
@@ -44,11 +29,12 @@ LoggedStatePoser::LoggedStatePoser(const mjModel& m, const CellIndex& idx) : m_(
 }
 
 void LoggedStatePoser::SetFingers(double theta_rad, mjData& d) const {
-  for (size_t s = 0; s < 2; ++s) {
-    d.qpos[driver_qpos_[s]] = theta_rad;
-    d.qpos[spring_qpos_[s]] = theta_rad;
-    d.qpos[follower_qpos_[s]] = -theta_rad;
-    d.qpos[coupler_qpos_[s]] = 0.0;
+  for (int side = 0; side < 2; ++side) {
+    const int* q = idx_.finger_qpos.data() + 4 * side;  // driver, coupler, spring link, follower
+    d.qpos[q[0]] = theta_rad;
+    d.qpos[q[1]] = 0.0;
+    d.qpos[q[2]] = theta_rad;
+    d.qpos[q[3]] = -theta_rad;
   }
 }
 
@@ -69,7 +55,7 @@ double LoggedStatePoser::DriverAngleForOpening(double opening_m) const {
 void LoggedStatePoser::Apply(const ExecutedSample& sample, mjData& d) const {
   // Arm, fingers, then every object's free joint (position, quaternion w x y z).
   for (int j = 0; j < 7; ++j) d.qpos[idx_.arm_qpos[j]] = sample.q_rad[j];
-  if (sample.has_finger_q && idx_.finger_qpos[0] >= 0) {
+  if (sample.has_finger_q) {
     for (int k = 0; k < 8; ++k) d.qpos[idx_.finger_qpos[k]] = sample.finger_q_rad[k];  // logged since issue 16
   } else {
     SetFingers(DriverAngleForOpening(sample.gripper_opening_m), d);  // older logs: the pinch with that opening

@@ -30,7 +30,6 @@ class LoggedStatePoser {
 
   const mjModel& m_;
   CellIndex idx_;
-  std::vector<int> driver_qpos_, spring_qpos_, follower_qpos_, coupler_qpos_;  // left, right
   std::vector<int> object_qpos_;           // free-joint qpos address per scene object (-1: none)
   std::vector<double> table_theta_rad_;    // increasing
   std::vector<double> table_opening_m_;    // the opening at each theta (decreasing)

@@ -85,7 +85,7 @@ TEST(ReplayScene, HoldsTheBodyTreeFramesAtMost30HzAndTheMarkers) {
   content.phases = twin::PlanPhases(*w.model, w.idx, w.plan_a.planned);
   content.markers.push_back({1.0, "close", "gripper closes"});
   content.closest = {"panda_link7", "table", 2.0, "closest"};
-  const nlohmann::json j = workflows::BuildReplayScene(w.scene_a, content);
+  const nlohmann::json j = workflows::BuildReplayScene(*w.model, content);
   EXPECT_EQ(j["schema"], "twinpick.replay");
   EXPECT_EQ(j["bodies"].size(), static_cast<size_t>(w.model->nbody - 1));
   // Channels: 7 arm + 8 finger hinges + 7 per object.

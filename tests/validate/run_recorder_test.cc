@@ -49,12 +49,18 @@ Recording Record(const workflows::VideoOptions& look, const std::string& name, b
   return r;
 }
 
-TEST(RunRecorder, CaptionsAndTheVerdictCardAreDrawnAndCanBeTurnedOff) {
-  SKIP_WITHOUT_EGL();
+// 320x240 at 10 fps: small and quick.
+workflows::VideoOptions SmallLook() {
   workflows::VideoOptions look;
   look.width_px = 320;
   look.height_px = 240;
   look.fps = 10;
+  return look;
+}
+
+TEST(RunRecorder, CaptionsAndTheVerdictCardAreDrawnAndCanBeTurnedOff) {
+  SKIP_WITHOUT_EGL();
+  workflows::VideoOptions look = SmallLook();
   const Recording with = Record(look, "captions", true);
   look.captions = false;
   const Recording without = Record(look, "plain", true);
@@ -76,10 +82,7 @@ TEST(RunRecorder, CaptionsAndTheVerdictCardAreDrawnAndCanBeTurnedOff) {
 
 TEST(RunRecorder, QuadLayoutTilesFourViews) {
   SKIP_WITHOUT_EGL();
-  workflows::VideoOptions look;
-  look.width_px = 320;
-  look.height_px = 240;
-  look.fps = 10;
+  workflows::VideoOptions look = SmallLook();
   look.layout = "quad";
   look.captions = false;
   const Recording quad = Record(look, "quad", false);

@@ -6,7 +6,6 @@
 #include <unordered_map>
 
 #include "twin/cell_model.h"
-#include "twin/data_paths.h"
 #include "twin/logged_state.h"
 #include "twin/mujoco_handles.h"
 #include "twin/robot_visual_meshes.h"
@@ -203,9 +202,7 @@ void Frames(const mjModel& m, const twin::CellIndex& idx, const ReplayContent& c
 
 }  // namespace
 
-json BuildReplayScene(const twin::Scene& scene, const ReplayContent& content) {
-  twin::ModelPtr model = twin::LoadSceneModel(scene, twin::MjcfDir());
-  const mjModel& m = *model;
+json BuildReplayScene(const mjModel& m, const ReplayContent& content) {
   const twin::CellIndex idx = twin::CellIndex::Resolve(m);
   json out = {{"schema", "twinpick.replay"}, {"version", 1}};
 

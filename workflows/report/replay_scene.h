@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include <mujoco/mujoco.h>
 #include <nlohmann/json.hpp>
 
 #include "twin/plan_phases.h"
@@ -39,8 +40,8 @@ struct ReplayContent {
 // as commanded), for a plan that was rejected before it ran.
 std::vector<twin::ExecutedSample> PlanAsSamples(const twinpick::JointTrajectory& plan, const twin::Scene& scene);
 
-// The viewer's JSON. Builds the scene's model (twin::LoadSceneModel) to read the geometry.
-nlohmann::json BuildReplayScene(const twin::Scene& scene, const ReplayContent& content);
+// The viewer's JSON; m is the scene's model (twin::LoadSceneModel), whose geometry it reads.
+nlohmann::json BuildReplayScene(const mjModel& m, const ReplayContent& content);
 
 // The body a name from the collision sweep refers to: an MJCF geom name ("obj_2_geom" -> obj_2;
 // a geom of the world body such as "table_top" stays itself), a proxy "panda_link5:panda_link5_col"

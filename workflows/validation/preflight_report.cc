@@ -279,13 +279,12 @@ std::string Base64(const std::string& bytes) {
   return out;
 }
 
-ReplayContent ReplayContentFor(const ValidationReport& rep, const twin::Scene& scene) {
+ReplayContent ReplayContentFor(const ValidationReport& rep, const twin::Scene& scene, const mjModel& m) {
   ReplayContent c;
-  twin::ModelPtr model = twin::LoadSceneModel(scene, twin::MjcfDir());
-  const twin::CellIndex idx = twin::CellIndex::Resolve(*model);
+  const twin::CellIndex idx = twin::CellIndex::Resolve(m);
   // What happened: the physics run, else the plan itself.
   c.samples = rep.executed.empty() ? PlanAsSamples(rep.plan, scene) : rep.executed;
-  c.phases = twin::PlanPhases(*model, idx, rep.plan);
+  c.phases = twin::PlanPhases(m, idx, rep.plan);
   // Gripper events, the closest clearances (environment highlighted), failed checks with a time.
   if (rep.t_close_s >= 0) c.markers.push_back({rep.t_close_s, "close", "gripper closes"});
   if (rep.t_open_s >= 0) c.markers.push_back({rep.t_open_s, "open", "gripper opens"});
@@ -298,20 +297,20 @@ ReplayContent ReplayContentFor(const ValidationReport& rep, const twin::Scene& s
   closest(rep.closest_self, "self");
   if (rep.closest_environment.t_s >= 0) {
     const auto& a = rep.closest_environment;
-    c.closest = {BodyOfSweepName(*model, a.geom_a.empty() ? a.where.substr(0, a.where.find(" vs ")) : a.geom_a),
-                 BodyOfSweepName(*model, a.geom_b), a.t_s,
+    c.closest = {BodyOfSweepName(m, a.geom_a.empty() ? a.where.substr(0, a.where.find(" vs ")) : a.geom_a),
+                 BodyOfSweepName(m, a.geom_b), a.t_s,
                  a.where + ", " + Fmt(a.distance_m * 1000.0, "%.1f") + " mm at t = " + Fmt(a.t_s, "%.2f") + " s"};
   }
   const double t_end = c.samples.empty() ? 0.0 : c.samples.back().t_s;
   for (const auto& check : rep.checks) {
     if (check.skipped || check.passed) continue;
-    bool timed = false;
+    bool end_marker_placed = false;  // one marker at the end stands for all of a check's untimed violations
     for (const auto& v : check.violations) {
       // Violations without a time of their own (the judge's findings) sit at the end of the run.
       const bool has_time = v.t_peak_s > 0 || v.t_start_s > 0 || v.t_end_s > 0;
-      if (!has_time && timed) continue;
+      if (!has_time && end_marker_placed) continue;
       c.markers.push_back({has_time ? v.t_peak_s : t_end, "violation", check.title + ": " + v.message});
-      timed = timed || !has_time;
+      end_marker_placed = end_marker_placed || !has_time;
       if (c.markers.size() > 60) break;
     }
     if (check.violations.empty()) c.markers.push_back({t_end, "violation", check.title + ": " + check.summary});
@@ -327,7 +326,10 @@ std::string RenderPreflightHtml(const ValidationReport& rep, const PreflightInfo
        std::to_string(rep.plan.size()) + " knots, " + Fmt(rep.plan.back().t_s) + " s) for " + HtmlEscape(rep.scene_label) +
        ", scene model " + HtmlEscape(rep.scene_model_hash) + ". Created " + HtmlEscape(info.created_utc) + ".</p>\n";
   // The 3D replay first: what happened, where the arm came closest, where a check failed.
-  if (info.scene) s += ReplayViewerHtml(BuildReplayScene(*info.scene, ReplayContentFor(rep, *info.scene)));
+  if (info.scene) {
+    const twin::ModelPtr model = twin::LoadSceneModel(*info.scene, twin::MjcfDir());
+    s += ReplayViewerHtml(BuildReplayScene(*model, ReplayContentFor(rep, *info.scene, *model)));
+  }
   s += ChecksTable(rep);
   s += Plots(rep);
   s += Media(rep);

@@ -28,8 +28,9 @@ struct PreflightInfo {
 };
 
 // The 3D replay's content for a report: the physics run's samples (else the plan's knots),
-// phases, gripper events, the closest clearances and every failed check with a time.
-ReplayContent ReplayContentFor(const ValidationReport& report, const twin::Scene& scene);
+// phases, gripper events, the closest clearances and every failed check with a time. m is the
+// scene's model (twin::LoadSceneModel).
+ReplayContent ReplayContentFor(const ValidationReport& report, const twin::Scene& scene, const mjModel& m);
 
 // The page. report.video_mp4 / keyframes_png are embedded when present.
 std::string RenderPreflightHtml(const ValidationReport& report, const PreflightInfo& info);

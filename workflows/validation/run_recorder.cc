@@ -82,7 +82,7 @@ struct RunRecorder::Impl {
         tile.copyTo(frame(cv::Rect((i % 2) * w, (i / 2) * h, w, h)));
       }
     } else {
-      frame = renderer->RenderRgb(*data, views.front()).clone();
+      frame = renderer->RenderRgb(*data, views.front());  // a fresh image each call: no copy needed
     }
     if (options.captions) {
       char clock[32];

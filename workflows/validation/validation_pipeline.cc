@@ -229,25 +229,22 @@ ValidationReport RunValidation(const PlanInput& input, const twin::Scene& scene,
     else
       progress << "  physics: the run recorded in " << options.recorded_run_dir << "\n";
     t0 = Clock::now();
-    std::unique_ptr<TempFolder> temp;
-    ReplayRequest req;
-    req.scene = scene;
-    req.plan = input.plan;
-    req.plan.meta.target_object = rep.target_object;
-    req.plan_source = input.source;
-    req.video = options.video;
-    req.label = "validate";
-    if (options.recordings_dir.empty() && options.recorded_run_dir.empty()) {
-      temp = std::make_unique<TempFolder>("twinpick-validate");
-      req.recordings_dir = temp->path;
-    } else {
-      req.recordings_dir = options.recordings_dir;
-    }
     val::CheckResult phys;
     phys.id = "physics";
     phys.title = physics_title;
     phys.limit_source = "twin/judge.h (upright within 15 deg, within 5 cm of the place target, released, no arm contacts)";
     if (options.recorded_run_dir.empty()) {
+      // Execute now: into --recordings, else a temporary folder deleted afterwards.
+      std::unique_ptr<TempFolder> temp;
+      ReplayRequest req;
+      req.scene = scene;
+      req.plan = input.plan;
+      req.plan.meta.target_object = rep.target_object;
+      req.plan_source = input.source;
+      req.video = options.video;
+      req.label = "validate";
+      if (options.recordings_dir.empty()) temp = std::make_unique<TempFolder>("twinpick-validate");
+      req.recordings_dir = temp ? temp->path : options.recordings_dir;
       const ReplayOutcome outcome = ReplayAndRecord(req, progress);
       rep.verdict = outcome.log.verdict;
       rep.executed = outcome.log.executed;

@@ -131,6 +131,7 @@ ExecutionResult ExecuteTrajectory(const mjModel& m, mjData& d, const CellIndex& 
   const TrajectoryReference reference(plan);
   std::vector<mjtNum> scratch;
   double tracking_max = -1.0;
+  PhysicsStepper stepper(m, options.integrator);
 
   while (d.time < t_end - 0.5 * m.opt.timestep) {
     const auto t0 = Clock::now();
@@ -188,7 +189,7 @@ ExecutionResult ExecuteTrajectory(const mjModel& m, mjData& d, const CellIndex& 
       if (out && !outside[j]) ++result.joint_limit_violations;
       outside[j] = out;
     }
-    mj_step2(&m, &d);
+    stepper.Step2(m, d);
     ++result.steps;
     result.physics_wall_s += Seconds(Clock::now() - t0);
 

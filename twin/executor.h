@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "twin/cell_model.h"
+#include "twin/physics_step.h"
 #include "common/trajectory.h"
 #include "twin/trajectory_log.h"
 #include "twin/trajectory_reference.h"
@@ -21,6 +22,9 @@ struct ExecutorOptions {
   // true: inverse dynamics along the plan (M qdd + bias + (damping + kv) qd) fed forward;
   // false: gravity compensation only (the PD servo then lags the plan by about kv / kp = 0.1 s).
   bool feed_forward = true;
+  // How the step integrates (twin/physics_step.h): the implicit-fast update, or MuJoCo 2.2.2's
+  // own implicit step (RNE derivatives included; 2-3x slower, the same grasps).
+  Integrator integrator = Integrator::kImplicitFast;
   // Throws InputError("executor options", field, ...) when a value is out of range.
   void Validate() const;
 };

@@ -27,6 +27,11 @@ twin::Scene BenchScene(int objects, std::uint64_t seed) {
   return twin::GenerateScene(1, seed, catalog, twin::MjcfDir(), o);
 }
 
+// The benchmarks' integrator argument: 0 the twin's implicit-fast step, 1 MuJoCo 2.2.2's implicit.
+twin::Integrator IntegratorArg(std::int64_t arg) {
+  return arg == 0 ? twin::Integrator::kImplicitFast : twin::Integrator::kMuJoCoImplicit;
+}
+
 void BM_TwinPhysicsStep5Objects(benchmark::State& state) {
   const twin::Scene scene = BenchScene(5, 11);
   auto m = twin::LoadSceneModel(scene, twin::MjcfDir());
@@ -38,16 +43,17 @@ void BM_TwinPhysicsStep5Objects(benchmark::State& state) {
     d->ctrl[idx.arm_actuator[j]] = q[j];
   }
   mj_forward(m.get(), d.get());
+  twin::PhysicsStepper stepper(*m, IntegratorArg(state.range(0)));
   // One physics step as the executor takes it: step1, gravity feed-forward, step2.
   for (auto _ : state) {
     mj_step1(m.get(), d.get());
     twin::ApplyArmGravityCompensation(*m, *d, idx);
-    mj_step2(m.get(), d.get());
+    stepper.Step2(*m, *d);
   }
   state.counters["nv"] = m->nv;
   state.counters["ncon"] = d->ncon;
 }
-BENCHMARK(BM_TwinPhysicsStep5Objects)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TwinPhysicsStep5Objects)->ArgName("integrator")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // Replay of the scripted pick-and-place in a scene of range(0) objects; real-time factor =
 // simulated s / wall s.
@@ -62,6 +68,21 @@ workflows::VideoOptions VideoLook(int look) {
   return vo;
 }
 
+// MuJoCo's stage timers (mjcb_time) in microseconds.
+mjtNum MicrosecondsNow() {
+  return 1e-3 * std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// Mean microseconds per physics step of MuJoCo's main stages, as benchmark counters.
+void ReportStageTimers(benchmark::State& state, const mjData& d, long steps) {
+  const auto per_step = [&](int timer) { return d.timer[timer].duration / std::max(1L, steps); };
+  state.counters["collision_us"] = per_step(mjTIMER_POS_COLLISION);
+  state.counters["make_constraint_us"] = per_step(mjTIMER_POS_MAKE);
+  state.counters["solver_us"] = per_step(mjTIMER_CONSTRAINT);
+  state.counters["position_us"] = per_step(mjTIMER_POSITION);
+  state.counters["velocity_us"] = per_step(mjTIMER_VELOCITY);
+}
+
 void ReplayBench(benchmark::State& state, bool video) {
   const twin::Scene scene = BenchScene(static_cast<int>(state.range(0)), 1);
   auto m = twin::LoadSceneModel(scene, twin::MjcfDir());
@@ -73,7 +94,11 @@ void ReplayBench(benchmark::State& state, bool video) {
     state.SkipWithError(plan.message.c_str());
     return;
   }
+  mjcb_time = MicrosecondsNow;
+  if (getenv("TP_MPR_TOL")) m->opt.mpr_tolerance = atof(getenv("TP_MPR_TOL"));
   double sim_s = 0.0, wall_s = 0.0;
+  twin::ExecutorOptions executor;
+  executor.integrator = IntegratorArg(video ? state.range(2) : state.range(1));
   for (auto _ : state) {
     auto d = twin::MakeData(*m);
     mj_forward(m.get(), d.get());
@@ -85,7 +110,7 @@ void ReplayBench(benchmark::State& state, bool video) {
       const std::string dir = "/tmp/twinpick_bench_video";
       std::filesystem::create_directories(dir);
       workflows::RunRecorder rec(scene, plan.plan, vo, dir + "/video.mp4", dir);
-      r = twin::ExecuteTrajectory(*m, *d, idx, plan.plan, twin::ExecutorOptions{},
+      r = twin::ExecuteTrajectory(*m, *d, idx, plan.plan, executor,
                                   [&rec](const mjData& dd) { rec.AddFrame(dd); }, 1.0 / vo.fps);
       rec.Finish();
       state.counters["render_s"] = rec.render_wall_s();
@@ -93,10 +118,11 @@ void ReplayBench(benchmark::State& state, bool video) {
       state.counters["render_ms_per_frame"] = 1000.0 * rec.render_wall_s() / std::max(1, rec.frames());
       state.counters["encode_ms_per_frame"] = 1000.0 * rec.encode_wall_s() / std::max(1, rec.frames());
     } else {
-      r = twin::ExecuteTrajectory(*m, *d, idx, plan.plan, twin::ExecutorOptions{});
+      r = twin::ExecuteTrajectory(*m, *d, idx, plan.plan, executor);
     }
     wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     sim_s += r.sim_time_s;
+    ReportStageTimers(state, *d, r.steps);
     state.counters["physics_s"] = r.physics_wall_s;
   }
   state.counters["realtime_factor"] = sim_s / wall_s;
@@ -104,11 +130,14 @@ void ReplayBench(benchmark::State& state, bool video) {
 }
 void BM_TwinReplayNoVideo(benchmark::State& state) { ReplayBench(state, false); }
 void BM_TwinReplayVideo640x480at30fps(benchmark::State& state) { ReplayBench(state, true); }
-BENCHMARK(BM_TwinReplayNoVideo)->ArgName("objects")->Arg(3)->Arg(5)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_TwinReplayNoVideo)->ArgNames({"objects", "integrator"})
+    ->Args({3, 0})->Args({5, 0})->Args({3, 1})->Args({5, 1})->Unit(benchmark::kMillisecond)->Iterations(3);
 // look (docs/rendering.md "Video looks"): 0 collision geoms, no captions (before issue 16); 1 the
 // default (visual meshes, captions); 2 + 4x MSAA; 3 + shadows; 4 + both; 5 the 2x2 view.
-BENCHMARK(BM_TwinReplayVideo640x480at30fps)->ArgNames({"objects", "look"})
-    ->Args({3, 1})->Args({5, 0})->Args({5, 1})->Args({5, 2})->Args({5, 3})->Args({5, 4})->Args({5, 5})
+// integrator as above.
+BENCHMARK(BM_TwinReplayVideo640x480at30fps)->ArgNames({"objects", "look", "integrator"})
+    ->Args({3, 1, 0})->Args({5, 0, 0})->Args({5, 1, 0})->Args({5, 2, 0})->Args({5, 3, 0})->Args({5, 4, 0})
+    ->Args({5, 5, 0})->Args({5, 1, 1})
     ->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace

@@ -16,6 +16,7 @@ void RegisterReplayCommand(CLI::App& app, int& exit_code) {
   struct Flags {
     std::string plan, scene, recordings;
     bool video = false;
+    bool mujoco_implicit = false;
     VideoOptions video_options;
   };
   auto flags = std::make_shared<Flags>();
@@ -29,6 +30,9 @@ void RegisterReplayCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--camera", flags->video_options.camera, "camera of the video (cam_overview, cam_pick, cam_rack)")
       ->capture_default_str();
   AddVideoLookFlags(cmd, &flags->video_options);
+  cmd->add_flag("--mujoco-implicit", flags->mujoco_implicit,
+                "integrate with MuJoCo 2.2.2's own implicit step instead of the twin's implicit-fast one "
+                "(1.5x slower; to check a result against it, docs/benchmarks.md)");
   cmd->add_option("--recordings", flags->recordings, "parent directory of the run directory (default: recordings/)");
   cmd->callback([flags, &exit_code]() {
     ReplayRequest request;
@@ -37,6 +41,7 @@ void RegisterReplayCommand(CLI::App& app, int& exit_code) {
     request.scene = ResolvePlanScene(request.plan, flags->scene);
     request.video = flags->video_options;
     request.video.enabled = flags->video;
+    if (flags->mujoco_implicit) request.executor.integrator = twin::Integrator::kMuJoCoImplicit;
     request.recordings_dir = flags->recordings.empty() ? DefaultRecordingsDir() : flags->recordings;
     const ReplayOutcome outcome = ReplayAndRecord(request, std::cerr);
     PrintVerdict(outcome, std::cout);

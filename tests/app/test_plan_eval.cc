@@ -41,6 +41,12 @@ TEST(PlanCommand, WritesAPlanThatReplays) {
   const CliRun replay = Twinpick("replay " + (dir / "plan.json").string() + " --recordings " + dir.string());
   EXPECT_EQ(replay.exit_code, 0) << replay.output;
   EXPECT_NE(replay.output.find("VERDICT: SUCCESS"), std::string::npos) << replay.output;
+  EXPECT_EQ(replay.output.find("MuJoCo's implicit integrator"), std::string::npos) << replay.output;
+  // The same plan with MuJoCo's own implicit step (the check of the twin's implicit-fast step).
+  const CliRun mujoco = Twinpick("replay " + (dir / "plan.json").string() + " --mujoco-implicit --recordings " + dir.string());
+  EXPECT_EQ(mujoco.exit_code, 0) << mujoco.output;
+  EXPECT_NE(mujoco.output.find("VERDICT: SUCCESS"), std::string::npos) << mujoco.output;
+  EXPECT_NE(mujoco.output.find("MuJoCo's implicit integrator"), std::string::npos) << mujoco.output;
   fs::remove_all(dir);
 }
 

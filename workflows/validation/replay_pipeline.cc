@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "workflows/validation/run_recorder.h"
+#include "workflows/validation/threaded_execution.h"
 #include "twin/cell_model.h"
 #include "twin/data_paths.h"
 #include "twin/executor.h"
@@ -98,7 +99,9 @@ ReplayOutcome ReplayAndRecord(const ReplayRequest& request, std::ostream& progre
   twin::RunDir run(request.recordings_dir, twin::NewRunId(request.label));
   progress << "twinpick: run " << run.run_id() << ": executing " << request.plan.planned.size() << " knots, "
            << std::fixed << std::setprecision(2) << request.plan.planned.back().t_s << " s of motion"
-           << (request.video.enabled ? " with video" : "") << "\n";
+           << (request.video.enabled ? " with video" : "")
+           << (request.executor.integrator == twin::Integrator::kMuJoCoImplicit ? ", MuJoCo's implicit integrator" : "")
+           << "\n";
 
   // Execute, rendering frames and keyframes on the way when a video is asked for.
   twin::DataPtr data = twin::MakeData(m);
@@ -122,8 +125,11 @@ ReplayOutcome ReplayAndRecord(const ReplayRequest& request, std::ostream& progre
     }
   };
   const double frame_period = request.video.enabled ? 1.0 / request.video.fps : 0.5;
-  twin::ExecutionResult exec = twin::ExecuteTrajectory(m, *data, idx, request.plan.planned, twin::ExecutorOptions{},
-                                                       on_frame, frame_period);
+  // With a video the physics runs on a worker while this thread renders (the GL context is here).
+  twin::ExecutionResult exec =
+      recorder ? ExecuteWithFramesOnThisThread(m, *data, idx, request.plan.planned, request.executor, on_frame,
+                                               frame_period)
+               : twin::ExecuteTrajectory(m, *data, idx, request.plan.planned, request.executor, on_frame, frame_period);
   if (recorder) {
     while (next_key < keys.size()) recorder->SaveKeyframe(*data, keys[next_key++].second);
   }

@@ -30,6 +30,7 @@ struct ReplayRequest {
   twin::TrajectoryLog plan;      // metadata + planned trajectory (executed part ignored)
   std::string plan_source;       // file the plan came from, for messages ("" = in memory)
   VideoOptions video;
+  twin::ExecutorOptions executor;  // the physics (integrator), as ExecuteTrajectory takes it
   std::string recordings_dir;    // parent of the run directory
   std::string label = "replay";  // part of the run id
 };

@@ -95,7 +95,6 @@ void ReplayBench(benchmark::State& state, bool video) {
     return;
   }
   mjcb_time = MicrosecondsNow;
-  if (getenv("TP_MPR_TOL")) m->opt.mpr_tolerance = atof(getenv("TP_MPR_TOL"));
   double sim_s = 0.0, wall_s = 0.0;
   twin::ExecutorOptions executor;
   executor.integrator = IntegratorArg(video ? state.range(2) : state.range(1));
@@ -137,8 +136,7 @@ BENCHMARK(BM_TwinReplayNoVideo)->ArgNames({"objects", "integrator"})
 // integrator as above.
 BENCHMARK(BM_TwinReplayVideo640x480at30fps)->ArgNames({"objects", "look", "integrator"})
     ->Args({3, 1, 0})->Args({5, 0, 0})->Args({5, 1, 0})->Args({5, 2, 0})->Args({5, 3, 0})->Args({5, 4, 0})
-    ->Args({5, 5, 0})->Args({5, 1, 1})
-    ->Unit(benchmark::kMillisecond)->Iterations(1);
+    ->Args({5, 5, 0})->Args({5, 1, 1})->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 }  // namespace twinpick

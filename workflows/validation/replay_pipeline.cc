@@ -8,7 +8,6 @@
 #include <optional>
 
 #include "workflows/validation/run_recorder.h"
-#include "workflows/validation/threaded_execution.h"
 #include "twin/cell_model.h"
 #include "twin/data_paths.h"
 #include "twin/executor.h"
@@ -125,11 +124,8 @@ ReplayOutcome ReplayAndRecord(const ReplayRequest& request, std::ostream& progre
     }
   };
   const double frame_period = request.video.enabled ? 1.0 / request.video.fps : 0.5;
-  // With a video the physics runs on a worker while this thread renders (the GL context is here).
   twin::ExecutionResult exec =
-      recorder ? ExecuteWithFramesOnThisThread(m, *data, idx, request.plan.planned, request.executor, on_frame,
-                                               frame_period)
-               : twin::ExecuteTrajectory(m, *data, idx, request.plan.planned, request.executor, on_frame, frame_period);
+      twin::ExecuteTrajectory(m, *data, idx, request.plan.planned, request.executor, on_frame, frame_period);
   if (recorder) {
     while (next_key < keys.size()) recorder->SaveKeyframe(*data, keys[next_key++].second);
   }

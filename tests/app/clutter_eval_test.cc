@@ -211,7 +211,23 @@ TEST(EvaluationConfig, ShardsAndFlagsAreChecked) {
       {[](workflows::EvaluationConfig& x) { x.no_bin_conditioning = true; }, "--no-bin-conditioning"},
       {[](workflows::EvaluationConfig& x) { x.weights = "/nonexistent.pt"; }, "--weights"},
       {[](workflows::EvaluationConfig& x) { x.catalog = "/nonexistent_catalog.json"; }, "--objects"},
+      {[](workflows::EvaluationConfig& x) { x.ff_threshold = 0.7; }, "--ff-threshold"},  // baseline only
+      {[](workflows::EvaluationConfig& x) {
+         x.planner = "baseline";
+         x.ff_threshold = 1.5;
+       },
+       "--ff-threshold"},
       {[](workflows::EvaluationConfig& x) { x.out_dir.clear(); }, "--out"}};
+  // A baseline threshold is part of the command, the identity and the label, and survives the JSON.
+  workflows::EvaluationConfig b = c;
+  b.planner = "baseline";
+  b.ff_threshold = 0.7;
+  EXPECT_NO_THROW(b.Validate());
+  EXPECT_NE(b.Command().find("--ff-threshold 0.7"), std::string::npos) << b.Command();
+  EXPECT_EQ(b.GroupIdentity().at("ff_threshold").get<double>(), 0.7);
+  EXPECT_FALSE(c.GroupIdentity().contains("ff_threshold"));  // the default keeps old checkpoints' identity
+  EXPECT_NE(b.Label().find("FF threshold 0.7"), std::string::npos) << b.Label();
+  EXPECT_EQ(workflows::ConfigFromJson(b.GroupIdentity(), "test").ff_threshold, 0.7);
   for (const auto& [change, flag] : bad) {
     workflows::EvaluationConfig x = c;
     change(x);

@@ -24,6 +24,14 @@
 namespace twinpick::workflows {
 namespace {
 
+// A threshold as the user would type it ("0.7", "0.85").
+std::string ThresholdText(double value) {
+  std::ostringstream os;
+  os << value;
+  return os.str();
+}
+
+
 namespace fs = std::filesystem;
 
 constexpr const char* kCheckpointSchema = "twinpick.eval_checkpoint";
@@ -94,6 +102,7 @@ PlanSceneOptions EvalPlanOptions(const EvaluationConfig& config) {
   options.planner.ablations.validness_mask = !config.no_valid_mask;
   options.planner.ablations.pose_critic = !config.no_pose_critic;
   options.planner.ablations.bin_conditioning = !config.no_bin_conditioning;
+  if (config.ff_threshold >= 0.0) options.planner.ff_quality_threshold = config.ff_threshold;
   options.sensors.depth_noise = config.depth_noise;
   options.sensors.pose_error = twin::ParsePoseErrorModel(config.pose_error);
   options.sensors.seed = config.seed;
@@ -167,6 +176,12 @@ void EvaluationConfig::Validate() const {
       throw twinpick::InputError("--validate-trials", "planner", "validates the perception planners' plans (diffusion, baseline), got " + planner);
     EvalPlanOptions(*this).validation.Validate();
   }
+  if (ff_threshold != -1.0) {
+    if (planner != "baseline")
+      throw twinpick::InputError("--ff-threshold", "planner", "applies to --planner baseline only (got " + planner + ")");
+    if (!(ff_threshold >= 0.0 && ff_threshold <= 1.0))
+      throw twinpick::InputError("--ff-threshold", "ff_threshold", "must be in [0, 1]");
+  }
   if (preplace_refine && record)
     throw twinpick::InputError("--preplace-refine", "record", "cannot be combined with --record (no video of a split execution)");
   if (!catalog.empty() && twin::LoadObjectsArgument(catalog).eval.empty())
@@ -183,6 +198,7 @@ nlohmann::json EvaluationConfig::GroupIdentity() const {
           {"pose_error", pose_error}};
   // Only when set, so checkpoints of the shipped objects keep their identity.
   if (!catalog.empty()) j["catalog"] = catalog;
+  if (ff_threshold >= 0.0) j["ff_threshold"] = ff_threshold;
   if (validate_trials > 0)
     j["validate"] = {{"trials", validate_trials}, {"min_success", validate_min_success}, {"max_plans", validate_max_plans}};
   return j;
@@ -214,6 +230,7 @@ std::string EvaluationConfig::Label() const {
   if (no_valid_mask) s += ", no validness mask";
   if (no_pose_critic) s += ", no pose critic";
   if (no_bin_conditioning) s += ", no bin conditioning";
+  if (ff_threshold >= 0.0) s += ", FF threshold " + ThresholdText(ff_threshold);
   if (!weights.empty()) s += ", weights " + fs::path(weights).filename().string();
   if (preplace_refine) s += ", pre-place refinement";
   if (validate_trials > 0) s += ", validated before execution (" + std::to_string(validate_trials) + " runs)";
@@ -243,6 +260,7 @@ std::string EvaluationConfig::Command() const {
   if (!depth_noise.empty() && depth_noise != "kinect") c << " --depth-noise " << depth_noise;
   if (!pose_error.empty() && pose_error != "default") c << " --pose-error " << pose_error;
   if (!catalog.empty()) c << " --objects " << catalog;
+  if (ff_threshold >= 0.0) c << " --ff-threshold " << ThresholdText(ff_threshold);
   if (validate_trials > 0)
     c << " --validate-trials " << validate_trials << " --validate-min-success " << validate_min_success << " --max-validations "
       << validate_max_plans;
@@ -269,6 +287,7 @@ EvaluationConfig ConfigFromJson(const nlohmann::json& j, const std::string& sour
     c.depth_noise = j.value("depth_noise", std::string());
     c.pose_error = j.value("pose_error", std::string());
     c.catalog = j.value("catalog", std::string());
+    c.ff_threshold = j.value("ff_threshold", -1.0);
     if (j.contains("validate")) {
       c.validate_trials = j.at("validate").at("trials").get<int>();
       c.validate_min_success = j.at("validate").at("min_success").get<double>();

@@ -66,7 +66,7 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--max-validations", config->validate_max_plans, "--validate-trials: plans validated per trial, [1, 64]")
       ->capture_default_str();
   cmd->add_option("--ff-threshold", config->ff_threshold,
-                  "baseline: the FF detector's quality threshold, [0, 1] (default: the planner's 0.9; docs/results.md)");
+                  "baseline: the FF detector's quality threshold, [0, 1] (default: the planner's 0.7; docs/results.md)");
   cmd->add_option("--merge", *merge, "join these evaluation folders into --out instead of running")->expected(1, -1);
   auto allow_mismatch = std::make_shared<bool>(false);
   cmd->add_flag("--allow-provenance-mismatch", *allow_mismatch,

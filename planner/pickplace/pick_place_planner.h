@@ -76,7 +76,9 @@ struct PlannerOptions {
   // whatever the count (each candidate has its own noise generator, seeded from `seed`).
   int threads = 0;
   // baseline
-  double ff_quality_threshold = 0.9; // DetectFfGrasps threshold
+  // DetectFfGrasps threshold: 0.7 since issue 12's re-tune (0.9 was tuned on the old heads;
+  // docs/results.md "The baseline's detector threshold").
+  double ff_quality_threshold = 0.7;
   int baseline_max_grasps = 64;
   int hand_region_min_points = 3;    // target cloud points in the closing region needed ("intersects")
   int place_yaws = 12;

@@ -181,8 +181,14 @@ TEST(EvaluationSummary, SuccessAndClearRatios) {
   workflows::TrialRecord t = trials[0];
   t.left_after.push_back({1, twin::PoseWxyz{{0.1, 0.2, 0.3}, {0.5, 0.5, 0.5, 0.5}}});
   t.stage_s.emplace_back("plan_total", 0.25);
+  t.grs_bin_used = 1;
   const workflows::TrialRecord back = workflows::TrialFromJson(workflows::ToJson(t));
   EXPECT_EQ(workflows::ToJson(back), workflows::ToJson(t));
+  EXPECT_EQ(back.grs_bin_used, 1);
+  // A checkpoint line written before the field existed reads as "no bin".
+  nlohmann::json old_line = workflows::ToJson(t);
+  old_line.erase("grs_bin_used");
+  EXPECT_EQ(workflows::TrialFromJson(old_line).grs_bin_used, -1);
 }
 
 TEST(EvaluationConfig, ShardsAndFlagsAreChecked) {

@@ -103,6 +103,7 @@ void FillPlanFigures(const ScenePlan& plan, TrialRecord* t) {
   t->pick_trajectory_solves = plan.pick_trajectory_solves;
   t->place_trajectory_solves = plan.place_trajectory_solves;
   t->trajectory_ik_s = plan.trajectory_ik_s;
+  t->grs_bin_used = plan.grs_bin_used;
   t->networks = plan.networks;
 }
 

@@ -41,6 +41,7 @@ struct TrialRecord {
   int pick_trajectory_solves = 0;      // pick trajectories the planner solved (tried) for this plan
   int place_trajectory_solves = 0;     // place trajectories likewise
   double trajectory_ik_s = 0.0;        // wall time of the planner's trajectory IK [s]
+  int grs_bin_used = -1;               // diffusion: the GRS bin whose candidate became the plan (-1: none / other planners)
   std::vector<std::pair<std::string, double>> stage_s;  // planning time per stage [s]
   int consecutive_failures = 0;        // after this trial
   bool scene_done = false;             // the protocol ended the scene after this trial

@@ -318,6 +318,7 @@ nlohmann::json ToJson(const TrialRecord& t) {
                       {"pick_trajectory_solves", t.pick_trajectory_solves},
                       {"place_trajectory_solves", t.place_trajectory_solves},
                       {"trajectory_ik_s", t.trajectory_ik_s},
+                      {"grs_bin_used", t.grs_bin_used},
                       {"consecutive_failures", t.consecutive_failures},
                       {"scene_done", t.scene_done},
                       {"run_dir", t.run_dir},
@@ -347,6 +348,7 @@ TrialRecord TrialFromJson(const nlohmann::json& j) {
   t.pick_trajectory_solves = j.at("pick_trajectory_solves").get<int>();
   t.place_trajectory_solves = j.at("place_trajectory_solves").get<int>();
   t.trajectory_ik_s = j.at("trajectory_ik_s").get<double>();
+  t.grs_bin_used = j.value("grs_bin_used", -1);  // absent before 2026-12-20
   t.consecutive_failures = j.at("consecutive_failures").get<int>();
   t.scene_done = j.at("scene_done").get<bool>();
   t.run_dir = j.value("run_dir", "");

@@ -170,10 +170,13 @@ int SetCollisionRows(const kinematics::ArmKinematics& kin, const kinematics::Col
 }
 
 bool WidenCollisionThresholds(const kinematics::ArmKinematics& kin, const PickPlaceLinearisation& lin,
-                              const DiffIkOptions& options, const Eigen::VectorXd& x, std::array<double, 6>* threshold_m) {
+                              const DiffIkOptions& options, const Eigen::VectorXd& x, std::array<double, 6>* threshold_m,
+                              std::array<double, 6>* moved_m) {
   bool widened = false;
   for (int k = 0; k < 6; ++k) {
-    const double needed = CoveringThresholdM(options, MaxProxyDisplacementM(kin, lin.frames[k], x.segment<7>(7 * k)));
+    const double moved = MaxProxyDisplacementM(kin, lin.frames[k], x.segment<7>(7 * k));
+    if (moved_m) (*moved_m)[k] = moved;
+    const double needed = CoveringThresholdM(options, moved);
     if (needed > (*threshold_m)[k]) {
       (*threshold_m)[k] = needed;
       widened = true;

@@ -110,8 +110,10 @@ int SetCollisionRows(const kinematics::ArmKinematics& kin, const kinematics::Col
                      CollisionClearance* clearance = nullptr);
 
 // Raise each configuration's threshold to what the step x needs; true when one was raised.
+// moved_m (optional): each configuration's MaxProxyDisplacementM for x, as computed on the way.
 bool WidenCollisionThresholds(const kinematics::ArmKinematics& kin, const PickPlaceLinearisation& lin,
-                              const DiffIkOptions& options, const Eigen::VectorXd& x, std::array<double, 6>* threshold_m);
+                              const DiffIkOptions& options, const Eigen::VectorXd& x, std::array<double, 6>* threshold_m,
+                              std::array<double, 6>* moved_m = nullptr);
 
 // Errors of configurations 1..5 (0 left at zero): offsets, and at 3 the larger of the hand-object
 // residual and the object's place error in the directions the mode fixes; maxima over all six.

@@ -115,6 +115,7 @@ qp::QpStatus DenoisingProblem::Solve(Mode mode, const Vector6d& V_W, const Eigen
 
   // Solve; when the corrections cannot be met this step, retry with smaller ones.
   qp::QpResult s;
+  std::array<double, 6> moved_m{};  // the last solve's proxy displacements (measured when widening)
   for (int pass = 0; pass < kMaxWidenPasses; ++pass) {
     const std::array<double, 3> correction = {1.0, 0.25, 0.0};
     for (int i = 0; i < (projection ? 1 : 3); ++i) {
@@ -124,7 +125,7 @@ qp::QpStatus DenoisingProblem::Solve(Mode mode, const Vector6d& V_W, const Eigen
       if (s.status == qp::QpStatus::kOptimal) break;
     }
     if (s.status != qp::QpStatus::kOptimal) return s.status;
-    if (!collision_ || !diffik::WidenCollisionThresholds(kin_, lin, options_, s.x, &threshold_m)) break;
+    if (!collision_ || !diffik::WidenCollisionThresholds(kin_, lin, options_, s.x, &threshold_m, &moved_m)) break;
     diffik::SetCollisionRows(kin_, collision_, lin, options_, threshold_m, &p, &clearance_);
   }
 
@@ -133,9 +134,8 @@ qp::QpStatus DenoisingProblem::Solve(Mode mode, const Vector6d& V_W, const Eigen
   // clearance bound by the motion (25 % headroom over the first-order displacement).
   for (int k = 0; k < 6; ++k) {
     if (collision_) {
-      const double moved_m = diffik::MaxProxyDisplacementM(kin_, lin.frames[k], s.x.segment<7>(7 * k));
-      if (!projection) last_threshold_m_[k] = diffik::CoveringThresholdM(options_, 1.2 * moved_m);
-      clearance_.Moved(k, 1.25 * moved_m);
+      if (!projection) last_threshold_m_[k] = diffik::CoveringThresholdM(options_, 1.2 * moved_m[k]);
+      clearance_.Moved(k, 1.25 * moved_m[k]);
     }
     q_rad_[k] += s.x.segment<7>(7 * k);
   }

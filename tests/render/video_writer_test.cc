@@ -98,6 +98,22 @@ TEST_F(VideoWriterTest, H264Decodes) {
   EXPECT_EQ(Entries(), std::vector<std::string>{"avc1.mp4"});
 }
 
+TEST_F(VideoWriterTest, H264ComesFromTheFasterEncoderWithTheIndexFirst) {
+  // avc1 goes through libavcodec directly (libx264 "veryfast", +faststart): the MP4's index (moov)
+  // precedes the media data, which OpenCV's own writer never does.
+  std::string codec;
+  WriteAndDecode(dir_ / "fast.mp4", {"avc1"}, &codec);
+  std::ifstream in(dir_ / "fast.mp4", std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t moov = bytes.find("moov"), mdat = bytes.find("mdat");
+  ASSERT_NE(moov, std::string::npos);
+  ASSERT_NE(mdat, std::string::npos);
+  EXPECT_LT(moov, mdat);
+  // libx264's own record of its settings: the veryfast preset's one reference frame.
+  EXPECT_NE(bytes.find("x264 - core"), std::string::npos);
+  EXPECT_NE(bytes.find(" ref=1 "), std::string::npos);
+}
+
 TEST_F(VideoWriterTest, DestroyedWithoutCloseLeavesNothing) {
   {
     VideoWriter writer((dir_ / "partial.mp4").string(), 64, 48, 10.0);

@@ -3,6 +3,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "twin/render/h264_encoder.h"
 #include "twin/render/media_module.h"
 
 namespace twinpick::render {
@@ -27,6 +28,10 @@ cv::Mat ReadImage(const std::string& path, int flags) { return cv::imread(path, 
 
 std::unique_ptr<VideoEncoder> OpenVideo(const std::string& path, const std::string& fourcc, double fps, int width_px,
                                         int height_px) {
+  // H.264: libx264 at a faster preset through libavcodec; OpenCV's writer if that cannot open.
+  if (fourcc == "avc1") {
+    if (auto h264 = OpenH264Encoder(path, fps, width_px, height_px)) return h264;
+  }
   auto writer = std::make_unique<cv::VideoWriter>();
   const int code = cv::VideoWriter::fourcc(fourcc[0], fourcc[1], fourcc[2], fourcc[3]);
   if (!writer->open(path, cv::CAP_FFMPEG, code, fps, cv::Size(width_px, height_px), true) || !writer->isOpened())

@@ -69,32 +69,29 @@ class H264Encoder final : public VideoEncoder {
     sws_scale(scaler_, src, src_stride, 0, height_, frame_->data, frame_->linesize);
     frame_->pts = next_pts_++;
     if (avcodec_send_frame(codec_, frame_) < 0) throw std::runtime_error(path_ + ": libx264 refused frame " + std::to_string(frame_->pts));
-    WritePackets();
+    if (!WritePackets()) throw std::runtime_error(path_ + ": writing the MP4 failed");
   }
 
   void Release() override {
-    // Flush the encoder and close the container once; then free everything.
-    if (open_) {
-      open_ = false;
-      if (avcodec_send_frame(codec_, nullptr) >= 0) WritePackets();
-    }
-    if (header_written_) {
-      av_write_trailer(format_);
-      header_written_ = false;
-    }
+    // Flush the encoder and close the container once; then free everything. Never throws (it runs
+    // in destructors): a failed flush loses the last frames (VideoWriter::Close still refuses an
+    // empty file), as OpenCV's writer would.
+    if (open_ && avcodec_send_frame(codec_, nullptr) >= 0) WritePackets();
+    if (header_written_) av_write_trailer(format_);
     Free();
   }
 
  private:
-  // Packets ready in the encoder, muxed in order.
-  void WritePackets() {
+  // Packets ready in the encoder, muxed in order; false when the muxer could not write one.
+  bool WritePackets() {
     while (avcodec_receive_packet(codec_, packet_) == 0) {
       av_packet_rescale_ts(packet_, codec_->time_base, stream_->time_base);
       packet_->stream_index = stream_->index;
       const int written = av_interleaved_write_frame(format_, packet_);
       av_packet_unref(packet_);
-      if (written < 0) throw std::runtime_error(path_ + ": writing the MP4 failed");
+      if (written < 0) return false;
     }
+    return true;
   }
 
   bool Fail() {
@@ -103,6 +100,9 @@ class H264Encoder final : public VideoEncoder {
   }
 
   void Free() {
+    // Nothing is open after this: a later Release must not write a trailer into a freed container.
+    open_ = false;
+    header_written_ = false;
     if (scaler_) sws_freeContext(scaler_);
     scaler_ = nullptr;
     av_frame_free(&frame_);

@@ -23,7 +23,7 @@ struct ExecutorOptions {
   // false: gravity compensation only (the PD servo then lags the plan by about kv / kp = 0.1 s).
   bool feed_forward = true;
   // How the step integrates (twin/physics_step.h): the implicit-fast update, or MuJoCo 2.2.2's
-  // own implicit step (RNE derivatives included; 2-3x slower, the same grasps).
+  // own implicit step (RNE derivatives included; ~1.5x slower per replay, the same grasps).
   Integrator integrator = Integrator::kImplicitFast;
   // Throws InputError("executor options", field, ...) when a value is out of range.
   void Validate() const;

@@ -124,6 +124,7 @@ void ReplayBench(benchmark::State& state, bool video) {
     ReportStageTimers(state, *d, r.steps);
     state.counters["physics_s"] = r.physics_wall_s;
   }
+  mjcb_time = nullptr;  // the timers are this benchmark's only: the other benchmarks run without them
   state.counters["realtime_factor"] = sim_s / wall_s;
   state.counters["sim_s"] = sim_s / static_cast<double>(state.iterations());
 }

@@ -31,7 +31,6 @@ std::string ThresholdText(double value) {
   return os.str();
 }
 
-
 namespace fs = std::filesystem;
 
 constexpr const char* kCheckpointSchema = "twinpick.eval_checkpoint";
@@ -260,7 +259,7 @@ std::string EvaluationConfig::Command() const {
   if (!depth_noise.empty() && depth_noise != "kinect") c << " --depth-noise " << depth_noise;
   if (!pose_error.empty() && pose_error != "default") c << " --pose-error " << pose_error;
   if (!catalog.empty()) c << " --objects " << catalog;
-  if (ff_threshold >= 0.0) c << " --ff-threshold " << ThresholdText(ff_threshold);
+  if (ff_threshold >= 0.0) c << " --ff-threshold " << ff_threshold;
   if (validate_trials > 0)
     c << " --validate-trials " << validate_trials << " --validate-min-success " << validate_min_success << " --max-validations "
       << validate_max_plans;

@@ -17,6 +17,7 @@ void RegisterReplayCommand(CLI::App& app, int& exit_code) {
     std::string plan, scene, recordings;
     bool video = false;
     bool mujoco_implicit = false;
+    bool mujoco_contacts = false;
     VideoOptions video_options;
   };
   auto flags = std::make_shared<Flags>();
@@ -33,6 +34,9 @@ void RegisterReplayCommand(CLI::App& app, int& exit_code) {
   cmd->add_flag("--mujoco-implicit", flags->mujoco_implicit,
                 "integrate with MuJoCo 2.2.2's own implicit step instead of the twin's implicit-fast one "
                 "(1.5x slower; to check a result against it, docs/benchmarks.md)");
+  cmd->add_flag("--mujoco-contacts", flags->mujoco_contacts,
+                "collide the objects with the table by MuJoCo's box-mesh MPR everywhere instead of the table's "
+                "top-face plane (slower; to check a result against it, docs/twin.md)");
   cmd->add_option("--recordings", flags->recordings, "parent directory of the run directory (default: recordings/)");
   cmd->callback([flags, &exit_code]() {
     ReplayRequest request;
@@ -42,6 +46,7 @@ void RegisterReplayCommand(CLI::App& app, int& exit_code) {
     request.video = flags->video_options;
     request.video.enabled = flags->video;
     if (flags->mujoco_implicit) request.executor.integrator = twin::Integrator::kMuJoCoImplicit;
+    if (flags->mujoco_contacts) request.executor.flat_face_contacts = false;
     request.recordings_dir = flags->recordings.empty() ? DefaultRecordingsDir() : flags->recordings;
     const ReplayOutcome outcome = ReplayAndRecord(request, std::cerr);
     PrintVerdict(outcome, std::cout);

@@ -40,6 +40,10 @@
     <!-- Table: 1.2 x 1.4 m top, surface at z = 0. -->
     <geom name="table_top" type="box" pos="0.45 0 -0.025" size="0.6 0.7 0.025" material="table_mat"
           friction="0.8 0.005 0.0001"/>
+    <!-- Its top face for the executor's fast object contacts (twin/flat_face_contacts.h): a plane
+         right after the box, on its top face, colliding with nothing itself; hidden (group 3). -->
+    <geom name="table_top_face" type="plane" pos="0.45 0 0" size="0.6 0.7 0.01" contype="0" conaffinity="0"
+          group="3" rgba="0 0 0 0"/>
 
     <!-- Rack: a small stand whose top face (z = 0.06) takes the placed object upright. -->
     <body name="rack" pos="0.40 -0.40 0">

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "twin/cell_names.h"
+#include "twin/flat_face_contacts.h"
 #include "common/input_error.h"
 
 namespace twinpick::twin {
@@ -45,6 +46,7 @@ std::string ReadTextFile(const fs::path& path) {
 }
 
 ModelPtr Compile(Vfs& vfs, const std::string& main_name, const std::string& label) {
+  InstallFlatFaceContacts();  // before any model can step (twin/flat_face_contacts.h)
   char error[1024] = "";
   mjModel* m = mj_loadXML(main_name.c_str(), vfs.get(), error, sizeof(error));
   if (m == nullptr) throw InputError(label, "", std::string("malformed MJCF: ") + error);
@@ -84,6 +86,7 @@ ModelPtr LoadCellModel(const std::string& mjcf_dir, const std::string& scene_xml
 ModelPtr LoadMjcfFile(const std::string& path) {
   char error[1024] = "";
   if (!fs::exists(path)) throw InputError(path, "", "MJCF file not found");
+  InstallFlatFaceContacts();
   mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof(error));
   if (m == nullptr) throw InputError(path, "", std::string("malformed MJCF: ") + error);
   return ModelPtr(m);

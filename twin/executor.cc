@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <set>
 
+#include "twin/flat_face_contacts.h"
 #include "twin/gravity_compensation.h"
 #include "twin/gripper_state.h"
 #include "common/input_error.h"
@@ -132,6 +134,8 @@ ExecutionResult ExecuteTrajectory(const mjModel& m, mjData& d, const CellIndex& 
   std::vector<mjtNum> scratch;
   double tracking_max = -1.0;
   PhysicsStepper stepper(m, options.integrator);
+  std::optional<FlatFaceContactScope> flat_faces;
+  if (options.flat_face_contacts) flat_faces.emplace();
 
   while (d.time < t_end - 0.5 * m.opt.timestep) {
     const auto t0 = Clock::now();

@@ -25,6 +25,9 @@ struct ExecutorOptions {
   // How the step integrates (twin/physics_step.h): the implicit-fast update, or MuJoCo 2.2.2's
   // own implicit step (RNE derivatives included; ~1.5x slower per replay, the same grasps).
   Integrator integrator = Integrator::kImplicitFast;
+  // true: objects resting inside the table's footprint touch its top face through MuJoCo's
+  // plane-mesh contacts (twin/flat_face_contacts.h); false: MuJoCo's box-mesh MPR for every pair.
+  bool flat_face_contacts = true;
   // Throws InputError("executor options", field, ...) when a value is out of range.
   void Validate() const;
 };

@@ -47,6 +47,12 @@ TEST(PlanCommand, WritesAPlanThatReplays) {
   EXPECT_EQ(mujoco.exit_code, 0) << mujoco.output;
   EXPECT_NE(mujoco.output.find("VERDICT: SUCCESS"), std::string::npos) << mujoco.output;
   EXPECT_NE(mujoco.output.find("MuJoCo's implicit integrator"), std::string::npos) << mujoco.output;
+  EXPECT_EQ(mujoco.output.find("box-mesh contacts"), std::string::npos) << mujoco.output;
+  // And with MuJoCo's own box-mesh contacts with the table (the check of the top-face contacts).
+  const CliRun mpr = Twinpick("replay " + (dir / "plan.json").string() + " --mujoco-contacts --recordings " + dir.string());
+  EXPECT_EQ(mpr.exit_code, 0) << mpr.output;
+  EXPECT_NE(mpr.output.find("VERDICT: SUCCESS"), std::string::npos) << mpr.output;
+  EXPECT_NE(mpr.output.find("MuJoCo's box-mesh contacts with the table"), std::string::npos) << mpr.output;
   fs::remove_all(dir);
 }
 

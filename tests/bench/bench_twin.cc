@@ -5,12 +5,14 @@
 
 #include <chrono>
 #include <filesystem>
+#include <optional>
 
 #include "workflows/validation/run_recorder.h"
 #include "planner/scripted/scripted_pick_place.h"
 #include "twin/cell_model.h"
 #include "twin/data_paths.h"
 #include "twin/executor.h"
+#include "twin/flat_face_contacts.h"
 #include "twin/gravity_compensation.h"
 #include "twin/object_catalog.h"
 #include "twin/scene.h"
@@ -27,9 +29,14 @@ twin::Scene BenchScene(int objects, std::uint64_t seed) {
   return twin::GenerateScene(1, seed, catalog, twin::MjcfDir(), o);
 }
 
-// The benchmarks' integrator argument: 0 the twin's implicit-fast step, 1 MuJoCo 2.2.2's implicit.
-twin::Integrator IntegratorArg(std::int64_t arg) {
-  return arg == 0 ? twin::Integrator::kImplicitFast : twin::Integrator::kMuJoCoImplicit;
+// The benchmarks' physics argument: 0 the twin's step (implicit-fast update, the table's top-face
+// contacts), 1 the implicit-fast update with MuJoCo's box-mesh contacts everywhere, 2 MuJoCo 2.2.2's
+// own step (its implicit integrator and contacts).
+twin::ExecutorOptions PhysicsArg(std::int64_t arg) {
+  twin::ExecutorOptions o;
+  o.integrator = arg == 2 ? twin::Integrator::kMuJoCoImplicit : twin::Integrator::kImplicitFast;
+  o.flat_face_contacts = arg == 0;
+  return o;
 }
 
 void BM_TwinPhysicsStep5Objects(benchmark::State& state) {
@@ -43,7 +50,10 @@ void BM_TwinPhysicsStep5Objects(benchmark::State& state) {
     d->ctrl[idx.arm_actuator[j]] = q[j];
   }
   mj_forward(m.get(), d.get());
-  twin::PhysicsStepper stepper(*m, IntegratorArg(state.range(0)));
+  const twin::ExecutorOptions physics = PhysicsArg(state.range(0));
+  twin::PhysicsStepper stepper(*m, physics.integrator);
+  std::optional<twin::FlatFaceContactScope> flat_faces;
+  if (physics.flat_face_contacts) flat_faces.emplace();
   // One physics step as the executor takes it: step1, gravity feed-forward, step2.
   for (auto _ : state) {
     mj_step1(m.get(), d.get());
@@ -53,7 +63,7 @@ void BM_TwinPhysicsStep5Objects(benchmark::State& state) {
   state.counters["nv"] = m->nv;
   state.counters["ncon"] = d->ncon;
 }
-BENCHMARK(BM_TwinPhysicsStep5Objects)->ArgName("integrator")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TwinPhysicsStep5Objects)->ArgName("physics")->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 // Replay of the scripted pick-and-place in a scene of range(0) objects; real-time factor =
 // simulated s / wall s.
@@ -96,8 +106,7 @@ void ReplayBench(benchmark::State& state, bool video) {
   }
   mjcb_time = MicrosecondsNow;
   double sim_s = 0.0, wall_s = 0.0;
-  twin::ExecutorOptions executor;
-  executor.integrator = IntegratorArg(video ? state.range(2) : state.range(1));
+  const twin::ExecutorOptions executor = PhysicsArg(video ? state.range(2) : state.range(1));
   for (auto _ : state) {
     auto d = twin::MakeData(*m);
     mj_forward(m.get(), d.get());
@@ -130,14 +139,14 @@ void ReplayBench(benchmark::State& state, bool video) {
 }
 void BM_TwinReplayNoVideo(benchmark::State& state) { ReplayBench(state, false); }
 void BM_TwinReplayVideo640x480at30fps(benchmark::State& state) { ReplayBench(state, true); }
-BENCHMARK(BM_TwinReplayNoVideo)->ArgNames({"objects", "integrator"})
-    ->Args({3, 0})->Args({5, 0})->Args({3, 1})->Args({5, 1})->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_TwinReplayNoVideo)->ArgNames({"objects", "physics"})
+    ->Args({3, 0})->Args({5, 0})->Args({3, 1})->Args({5, 1})->Args({3, 2})->Args({5, 2})->Unit(benchmark::kMillisecond)->Iterations(3);
 // look (docs/rendering.md "Video looks"): 0 collision geoms, no captions (before issue 16); 1 the
 // default (visual meshes, captions); 2 + 4x MSAA; 3 + shadows; 4 + both; 5 the 2x2 view.
-// integrator as above.
-BENCHMARK(BM_TwinReplayVideo640x480at30fps)->ArgNames({"objects", "look", "integrator"})
+// physics as above.
+BENCHMARK(BM_TwinReplayVideo640x480at30fps)->ArgNames({"objects", "look", "physics"})
     ->Args({3, 1, 0})->Args({5, 0, 0})->Args({5, 1, 0})->Args({5, 2, 0})->Args({5, 3, 0})->Args({5, 4, 0})
-    ->Args({5, 5, 0})->Args({5, 1, 1})->Unit(benchmark::kMillisecond)->Iterations(1);
+    ->Args({5, 5, 0})->Args({5, 1, 1})->Args({5, 1, 2})->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 }  // namespace twinpick

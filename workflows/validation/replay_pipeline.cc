@@ -100,6 +100,7 @@ ReplayOutcome ReplayAndRecord(const ReplayRequest& request, std::ostream& progre
            << std::fixed << std::setprecision(2) << request.plan.planned.back().t_s << " s of motion"
            << (request.video.enabled ? " with video" : "")
            << (request.executor.integrator == twin::Integrator::kMuJoCoImplicit ? ", MuJoCo's implicit integrator" : "")
+           << (request.executor.flat_face_contacts ? "" : ", MuJoCo's box-mesh contacts with the table")
            << "\n";
 
   // Execute, rendering frames and keyframes on the way when a video is asked for.

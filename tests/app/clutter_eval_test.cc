@@ -2,6 +2,8 @@
 // trial), the SR / CR arithmetic, shard parsing and the time histogram image.
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include <unistd.h>
 
 #include <filesystem>
@@ -18,6 +20,8 @@
 #include "twin/data_paths.h"
 #include "common/input_error.h"
 #include "twin/object_catalog.h"
+#include "planner/pickplace/oracle_planner.h"
+#include "twin/cell_model.h"
 
 namespace twinpick {
 namespace {
@@ -41,7 +45,40 @@ twin::Scene TwoObjectScene(unsigned long long seed) {
 }
 
 workflows::TrialPlanner Oracle() {
-  return [](const twin::Scene& scene) { return workflows::PlanScene("oracle", scene); };
+  return [](const twin::Scene& scene, int) { return workflows::PlanScene("oracle", scene); };
+}
+
+TEST(OraclePlanner, LowObjectsGetGraspsWithThePadOffset) {
+  // A wide-set torus alone on the table (scene seed 210022): with the hand's contacts on its tube
+  // the fingers would reach into the table; 10 mm toward the fingertips they do not.
+  const auto catalog = twin::LoadObjectCatalog(twin::AssetsDir() + "/objects/wide/catalog.json");
+  twin::SceneOptions so;
+  so.object_set = "eval";
+  const twin::Scene scene = twin::GenerateScene(1, 210022, catalog, twin::MjcfDir(), so);
+  ASSERT_EQ(scene.objects.size(), 1u);
+  ASSERT_EQ(scene.objects[0].descriptor.category, "torus");
+  auto m = twin::LoadSceneModel(scene, twin::MjcfDir());
+  auto d = twin::MakeData(*m);
+  mj_forward(m.get(), d.get());
+  const twin::CellIndex idx = twin::CellIndex::Resolve(*m);
+  planner::pickplace::OracleOptions options;
+  EXPECT_DOUBLE_EQ(options.grasps.max_pad_offset_m, 0.010);
+  const auto with_offset = planner::pickplace::PlanOracle(*m, *d, idx, scene, options);
+  EXPECT_TRUE(with_offset.ok) << with_offset.message;
+  options.grasps.max_pad_offset_m = 0.0;
+  const auto without = planner::pickplace::PlanOracle(*m, *d, idx, scene, options);
+  EXPECT_FALSE(without.ok);
+  EXPECT_EQ(without.failure, planner::pickplace::PlanFailure::kNoGrasp) << without.message;
+}
+
+TEST(ClutterProtocol, EachTrialHasItsOwnSeeds) {
+  // Deterministic, and different for another trial, purpose or scene.
+  EXPECT_EQ(workflows::TrialSeed(123004, 0, 1), workflows::TrialSeed(123004, 0, 1));
+  std::set<std::uint64_t> seeds;
+  for (std::uint64_t scene : {123004ull, 123005ull, 0ull})
+    for (int trial = 0; trial < 5; ++trial)
+      for (int purpose : {1, 2}) seeds.insert(workflows::TrialSeed(scene, trial, purpose));
+  EXPECT_EQ(seeds.size(), 30u);
 }
 
 TEST(ClutterProtocol, RemovesThePlacedObjectAndPlansTheNext) {
@@ -116,7 +153,7 @@ TEST(ClutterProtocol, PreplaceRefinementReEstimatesTheObjectInTheHandAndPlaces) 
   EXPECT_LT(ps.place_entry_knot, ps.open_knot);
   workflows::ClutterOptions options;
   options.preplace_refine = true;
-  const auto trials = workflows::RunClutterScene(scene, 0, [&plan](const twin::Scene&) { return plan; }, options, {}, nullptr);
+  const auto trials = workflows::RunClutterScene(scene, 0, [&plan](const twin::Scene&, int) { return plan; }, options, {}, nullptr);
   ASSERT_EQ(trials.size(), 1u);
   EXPECT_EQ(trials[0].outcome, "success") << trials[0].message;
   EXPECT_NE(trials[0].message.find("place re-solved"), std::string::npos) << trials[0].message;

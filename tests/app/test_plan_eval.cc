@@ -156,6 +156,30 @@ TEST(EvalCommand, ClutterProtocolShardsMergeAndResume) {
   fs::remove_all(dir);
 }
 
+TEST(EvalCommand, ATrialIsTheSameWhateverSeedAndShardRanIt) {
+  // Scene k of `--seed S` is the scene of seed S + k: its trials (the diffusion planner's draws and
+  // the camera's noise included) come out the same when it runs alone with --seed S + k.
+  const fs::path dir = TempDir("eval_trial_seeds");
+  const std::string common = "eval --planner diffusion --scenario 1 --min-objects 1 --max-objects 1 --threads 1";
+  const CliRun batch = Twinpick(common + " --scenes 2 --seed 40 --shard 1/2 --out " + (dir / "batch").string());
+  ASSERT_EQ(batch.exit_code, 0) << batch.output;
+  const CliRun alone = Twinpick(common + " --scenes 1 --seed 41 --out " + (dir / "alone").string());
+  ASSERT_EQ(alone.exit_code, 0) << alone.output;
+  const nlohmann::json a = ReadJson(dir / "batch" / "results.json")["trials"];
+  const nlohmann::json b = ReadJson(dir / "alone" / "results.json")["trials"];
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_FALSE(a.empty());
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i]["scene_seed"], 41);
+    EXPECT_EQ(a[i]["scene_seed"], b[i]["scene_seed"]);
+    EXPECT_EQ(a[i]["outcome"], b[i]["outcome"]);
+    EXPECT_EQ(a[i]["message"], b[i]["message"]);
+    // The same plan: the same motion length to the last digit.
+    EXPECT_EQ(a[i]["motion_s"].get<double>(), b[i]["motion_s"].get<double>());
+  }
+  fs::remove_all(dir);
+}
+
 TEST(EvalCommand, BadFlagsExitTwoNamingTheFlag) {
   const fs::path dir = TempDir("eval_bad");
   const std::string out = " --out " + (dir / "e").string();

@@ -109,6 +109,17 @@ void FillPlanFigures(const ScenePlan& plan, TrialRecord* t) {
 
 }  // namespace
 
+std::uint64_t TrialSeed(std::uint64_t scene_seed, int trial, int purpose) {
+  // splitmix64 (Steele et al.) of the three, mixed in turn.
+  auto mix = [](std::uint64_t z) {
+    z += 0x9e3779b97f4a7c15ULL;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  };
+  return mix(mix(mix(scene_seed) ^ static_cast<std::uint64_t>(trial)) ^ static_cast<std::uint64_t>(purpose));
+}
+
 const std::vector<std::string>& FailureClasses() {
   static const std::vector<std::string> classes = {"no candidate", "invalid grasp", "IK",          "trajectory",
                                                    "PRM",          "drop",          "tipped",      "not on rack",
@@ -189,7 +200,7 @@ std::vector<TrialRecord> RunClutterScene(const twin::Scene& generated, int scene
 
     // Plan, then execute and judge in the twin.
     const auto t0 = Clock::now();
-    const ScenePlan p = plan(scene);
+    const ScenePlan p = plan(scene, t.trial);
     t.plan_s = std::chrono::duration<double>(Clock::now() - t0).count();
     // One-time costs of the process (networks load, renderer setup) are not the trial's.
     for (const char* once : {"networks_load", "renderer_setup"}) {

@@ -4,6 +4,7 @@
 // the twin with physics and judged; a placed object (and anything knocked off the table) is
 // removed, the rest re-settle from where the execution left them, the robot starts again from
 // the ready pose; two consecutive failures (or an empty table) end the scene.
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <utility>
@@ -62,8 +63,13 @@ std::string PlanFailureClass(const std::string& planner_failure);
 // The evaluation's class for an executed plan's verdict ("success" when it succeeded).
 std::string VerdictClass(const twin::Verdict& verdict);
 
-// Plans the scene's target (scene.target_object) with the evaluation's planner.
-using TrialPlanner = std::function<ScenePlan(const twin::Scene& scene)>;
+// A trial's own seed for one purpose (1 the planner's draws, 2 the camera's noise): splitmix64 of
+// the scene's seed, the trial's index within the scene and the purpose. Depends on nothing else.
+std::uint64_t TrialSeed(std::uint64_t scene_seed, int trial, int purpose);
+
+// Plans the scene's target (scene.target_object) with the evaluation's planner; trial is the
+// trial's index within the scene (0, 1, ...), for the trial's own seeds.
+using TrialPlanner = std::function<ScenePlan(const twin::Scene& scene, int trial)>;
 
 struct ClutterOptions {
   int max_consecutive_failures = 2;   // the scene ends after this many failures in a row

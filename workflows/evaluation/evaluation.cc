@@ -104,7 +104,6 @@ PlanSceneOptions EvalPlanOptions(const EvaluationConfig& config) {
   if (config.ff_threshold >= 0.0) options.planner.ff_quality_threshold = config.ff_threshold;
   options.sensors.depth_noise = config.depth_noise;
   options.sensors.pose_error = twin::ParsePoseErrorModel(config.pose_error);
-  options.sensors.seed = config.seed;
   options.planner.threads = config.threads;
   options.validation.enabled = config.validate_trials > 0;
   options.validation.monte_carlo.trials = std::max(1, config.validate_trials);
@@ -114,9 +113,18 @@ PlanSceneOptions EvalPlanOptions(const EvaluationConfig& config) {
   return options;
 }
 
-// The planner the evaluation runs, with the configuration's options.
+// The planner the evaluation runs, with the configuration's options and each trial's own seeds:
+// the planner's random draws and the camera's noise come from the scene's seed and the trial's
+// index (TrialSeed), so every trial draws afresh (one fixed planner seed reused the same draws in
+// every trial: the whole evaluation's SR then moved with that one seed, docs/results.md) and a
+// trial is the same whatever --seed, --scenes or --shard ran it.
 TrialPlanner MakeEvalPlanner(const EvaluationConfig& config, const PlanSceneOptions& options) {
-  return [planner = config.planner, options](const twin::Scene& scene) { return PlanScene(planner, scene, options); };
+  return [planner = config.planner, options](const twin::Scene& scene, int trial) {
+    PlanSceneOptions o = options;
+    o.planner.seed = TrialSeed(scene.seed, trial, 1);
+    o.sensors.seed = TrialSeed(scene.seed, trial, 2);
+    return PlanScene(planner, scene, o);
+  };
 }
 
 std::string Percent(double ratio) {

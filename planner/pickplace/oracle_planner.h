@@ -18,6 +18,9 @@
 namespace twinpick::planner::pickplace {
 
 struct OracleOptions {
+  // The antipodal sampler as the grasp labels use it for low objects: when the hand would reach
+  // into the table, its contacts may sit up to 10 mm toward the fingertips (issue 12).
+  OracleOptions() { grasps.max_pad_offset_m = 0.010; }
   grasp::GripperGeometry gripper;
   grasp::AntipodalOptions grasps;
   int max_grasps_tried = 10;         // candidates given the coupled QP, in score order

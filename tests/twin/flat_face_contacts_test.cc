@@ -7,7 +7,7 @@
 #include <cmath>
 #include <filesystem>
 
-#include "planner/scripted/scripted_pick_place.h"
+#include "tests/twin/scripted_runs.h"
 #include "planner/scripted/tcp_ik.h"
 #include "twin/cell_model.h"
 #include "twin/cell_names.h"
@@ -61,8 +61,11 @@ TEST(FlatFaceContacts, TheCellMarksTheTableTopOnly) {
   EXPECT_EQ(m->geom_contype[face], 0);
   EXPECT_EQ(m->geom_conaffinity[face], 0);
   // No other geom qualifies (the rack's top is a box without a face; the floor is a plane).
-  for (int g = 0; g < m->ngeom; ++g)
-    if (g != idx.table_geom) EXPECT_FALSE(HasFlatFaceCompanion(*m, g)) << mj_id2name(m.get(), mjOBJ_GEOM, g);
+  for (int g = 0; g < m->ngeom; ++g) {
+    if (g != idx.table_geom) {
+      EXPECT_FALSE(HasFlatFaceCompanion(*m, g)) << mj_id2name(m.get(), mjOBJ_GEOM, g);
+    }
+  }
 }
 
 TEST(FlatFaceContacts, RestingObjectsTouchTheSameFaceAtTheSameDepth) {
@@ -165,31 +168,13 @@ TEST(FlatFaceContacts, ScannedYcbObjectsStayAtRestWhileTheArmHoldsStill) {
 }
 
 TEST(FlatFaceContacts, ScriptedPickAndPlaceEndsTheSameWithBothContactModels) {
-  const Scene scene = ThreeObjectScene(1);
-  auto m = LoadSceneModel(scene, MjcfDir());
-  const CellIndex idx = CellIndex::Resolve(*m);
-  auto d0 = MakeData(*m);
-  mj_forward(m.get(), d0.get());
-  const auto plan = planner::PlanScriptedPickPlace(*m, *d0, idx, scene.target_object, scene.place_target_W_m);
-  ASSERT_TRUE(plan.ok) << plan.message;
-  JudgeTask task;
-  task.target_object = scene.target_object;
-  task.place_target_W_m = scene.place_target_W_m;
-  Eigen::Vector3d p_final[2];
-  bool success[2];
-  for (int k = 0; k < 2; ++k) {
-    auto d = MakeData(*m);
-    mj_forward(m.get(), d.get());
-    ExecutorOptions options;
-    options.flat_face_contacts = k == 0;
-    const ExecutionResult r = ExecuteTrajectory(*m, *d, idx, plan.plan, options);
-    ASSERT_FALSE(r.diverged);
-    success[k] = JudgeOutcome(*m, *d, idx, task, r).success;
-    p_final[k] = Eigen::Map<const Eigen::Vector3d>(d->xpos + 3 * idx.object_bodies[scene.target_object]);
-  }
-  EXPECT_TRUE(success[0]);
-  EXPECT_EQ(success[0], success[1]);
-  EXPECT_LT((p_final[0] - p_final[1]).norm(), 2e-3) << p_final[0].transpose() << " vs " << p_final[1].transpose();
+  ExecutorOptions faces, boxes;
+  boxes.flat_face_contacts = false;
+  const testing::TwoScriptedRuns r = testing::RunScriptedPickPlaceTwice(faces, boxes);
+  ASSERT_TRUE(r.planned);
+  EXPECT_TRUE(r.success[0]);
+  EXPECT_EQ(r.success[0], r.success[1]);
+  EXPECT_LT((r.p_final_m[0] - r.p_final_m[1]).norm(), 2e-3) << r.p_final_m[0].transpose() << " vs " << r.p_final_m[1].transpose();
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include "planner/scripted/scripted_pick_place.h"
 #include "planner/scripted/tcp_ik.h"
 #include "tests/twin/cell_fixture.h"
+#include "tests/twin/scripted_runs.h"
 #include "twin/executor.h"
 #include "twin/judge.h"
 #include "twin/object_catalog.h"
@@ -77,35 +78,13 @@ TEST(PhysicsStep, StaysStableWithTheStiffServosAndTracksMuJoCoImplicitWhileMovin
 TEST(PhysicsStep, ScriptedPickAndPlaceEndsTheSameWithBothUpdates) {
   // A whole grasp, lift, transfer and place in a 3-object scene: the same verdict, the object
   // within half a millimetre of where MuJoCo's own implicit step leaves it.
-  const auto catalog = LoadObjectCatalog(AssetsDir() + "/objects/catalog.json");
-  SceneOptions so;
-  so.min_objects = so.max_objects = 3;
-  const Scene scene = GenerateScene(1, 1, catalog, MjcfDir(), so);
-  auto m = LoadSceneModel(scene, MjcfDir());
-  const CellIndex idx = CellIndex::Resolve(*m);
-  auto d0 = MakeData(*m);
-  mj_forward(m.get(), d0.get());
-  const auto plan = planner::PlanScriptedPickPlace(*m, *d0, idx, scene.target_object, scene.place_target_W_m);
-  ASSERT_TRUE(plan.ok) << plan.message;
-  JudgeTask task;
-  task.target_object = scene.target_object;
-  task.place_target_W_m = scene.place_target_W_m;
-  Eigen::Vector3d p_final[2];
-  bool success[2];
-  for (int k = 0; k < 2; ++k) {
-    auto d = MakeData(*m);
-    mj_forward(m.get(), d.get());
-    ExecutorOptions options;
-    options.integrator = k == 0 ? Integrator::kImplicitFast : Integrator::kMuJoCoImplicit;
-    const ExecutionResult r = ExecuteTrajectory(*m, *d, idx, plan.plan, options);
-    ASSERT_FALSE(r.diverged);
-    const Verdict v = JudgeOutcome(*m, *d, idx, task, r);
-    success[k] = v.success;
-    p_final[k] = Eigen::Map<const Eigen::Vector3d>(d->xpos + 3 * idx.object_bodies[scene.target_object]);
-  }
-  EXPECT_TRUE(success[0]);
-  EXPECT_EQ(success[0], success[1]);
-  EXPECT_LT((p_final[0] - p_final[1]).norm(), 5e-4) << p_final[0].transpose() << " vs " << p_final[1].transpose();
+  ExecutorOptions fast, reference;
+  reference.integrator = Integrator::kMuJoCoImplicit;
+  const testing::TwoScriptedRuns r = testing::RunScriptedPickPlaceTwice(fast, reference);
+  ASSERT_TRUE(r.planned);
+  EXPECT_TRUE(r.success[0]);
+  EXPECT_EQ(r.success[0], r.success[1]);
+  EXPECT_LT((r.p_final_m[0] - r.p_final_m[1]).norm(), 5e-4) << r.p_final_m[0].transpose() << " vs " << r.p_final_m[1].transpose();
 }
 
 TEST(PhysicsStep, OtherIntegratorsArePlainMuJoCo) {

@@ -24,11 +24,8 @@ constexpr double kMaxRestSpeed_m_s = 0.01;
 
 // Seed of one attempt: splitmix64 over (scenario, seed, attempt).
 std::uint64_t AttemptSeed(int scenario, std::uint64_t seed, int attempt) {
-  std::uint64_t z = seed ^ (0x9E3779B97F4A7C15ULL * static_cast<std::uint64_t>(scenario)) ^
-                    (0xD1B54A32D192ED03ULL * static_cast<std::uint64_t>(attempt + 1));
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
+  return MixBits64(seed ^ (0x9E3779B97F4A7C15ULL * static_cast<std::uint64_t>(scenario)) ^
+                   (0xD1B54A32D192ED03ULL * static_cast<std::uint64_t>(attempt + 1)));
 }
 
 void CheckScenario(int scenario) {

@@ -6,6 +6,16 @@
 
 namespace twinpick::twin {
 
+// SplitMix64's output function (Steele, Lea, Flood 2014): a well-mixed 64-bit value from z.
+inline std::uint64_t MixBits64(std::uint64_t z) {
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+// One SplitMix64 draw from state x: MixBits64 of x plus the golden-ratio increment.
+inline std::uint64_t SplitMix64(std::uint64_t x) { return MixBits64(x + 0x9e3779b97f4a7c15ULL); }
+
 class PortableRng {
  public:
   explicit PortableRng(std::uint64_t seed) : engine_(seed) {}

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "common/input_error.h"
+#include "twin/scene_random.h"
 
 namespace twinpick::twin {
 namespace {
@@ -43,10 +44,7 @@ std::string Range(const Field& f) {
 
 // SplitMix64: a well-mixed 64-bit seed for trial `trial` of run `seed`.
 std::uint64_t MixSeed(std::uint64_t seed, int trial) {
-  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * (static_cast<std::uint64_t>(trial) + 1);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
+  return MixBits64(seed + 0x9E3779B97F4A7C15ull * (static_cast<std::uint64_t>(trial) + 1));
 }
 
 }  // namespace

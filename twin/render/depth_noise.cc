@@ -13,6 +13,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/input_error.h"
+#include "twin/scene_random.h"
 
 namespace twinpick::render {
 namespace {
@@ -211,13 +212,7 @@ std::array<std::int8_t, kGaussTableSize> LateralOffsets(double sigma_px) {
   return offsets;
 }
 
-// SplitMix64: a well-mixed 64-bit value from a seed (per-object mask draws).
-std::uint64_t SplitMix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
+using twin::SplitMix64;  // per-object mask draws
 
 // ---- Analysis of the clean frame ----------------------------------------------------------
 

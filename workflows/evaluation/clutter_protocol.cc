@@ -10,6 +10,7 @@
 #include "twin/cell_model.h"
 #include "twin/data_paths.h"
 #include "twin/executor.h"
+#include "twin/scene_random.h"
 #include "twin/judge.h"
 #include "twin/scene_settle.h"
 
@@ -110,14 +111,10 @@ void FillPlanFigures(const ScenePlan& plan, TrialRecord* t) {
 }  // namespace
 
 std::uint64_t TrialSeed(std::uint64_t scene_seed, int trial, int purpose) {
-  // splitmix64 (Steele et al.) of the three, mixed in turn.
-  auto mix = [](std::uint64_t z) {
-    z += 0x9e3779b97f4a7c15ULL;
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  };
-  return mix(mix(mix(scene_seed) ^ static_cast<std::uint64_t>(trial)) ^ static_cast<std::uint64_t>(purpose));
+  // SplitMix64 of the three, mixed in turn.
+  using twin::SplitMix64;
+  return SplitMix64(SplitMix64(SplitMix64(scene_seed) ^ static_cast<std::uint64_t>(trial)) ^
+                    static_cast<std::uint64_t>(purpose));
 }
 
 const std::vector<std::string>& FailureClasses() {

@@ -25,6 +25,9 @@ inline constexpr const char* kOverviewCamera = "cam_overview";    // default vid
 // Scene content added per scene: bodies "obj_<index>" (free joint), boxes "obstacle_<index>".
 inline constexpr const char* kObjectBodyPrefix = "obj_";
 inline constexpr const char* kObstacleBodyPrefix = "obstacle_";
+// Geoms that only collide (an object's collision boxes, the table's top face): hidden from the
+// renderers (MuJoCo draws groups 0-2) and inside what a body's drawn geoms already cover.
+inline constexpr int kCollisionOnlyGroup = 3;
 
 inline constexpr int kArmDof = 7;
 

@@ -54,6 +54,33 @@ std::vector<ObjectDescriptor> ReadCatalogList(const json& root, const std::strin
   return out;
 }
 
+// "collision_boxes": [{centre_m, half_size_m}, ...] (object frame, metres).
+std::vector<CollisionBox> ParseCollisionBoxes(const json& list, const std::string& source,
+                                              const std::string& field_prefix) {
+  const std::string key = field_prefix + "collision_boxes";
+  if (!list.is_array() || list.empty() || list.size() > static_cast<size_t>(kMaxCollisionBoxes))
+    throw InputError(source, key, "must be an array of 1.." + std::to_string(kMaxCollisionBoxes) +
+                                      " boxes {\"centre_m\": [x, y, z], \"half_size_m\": [hx, hy, hz]}");
+  std::vector<CollisionBox> boxes;
+  for (size_t i = 0; i < list.size(); ++i) {
+    const std::string prefix = key + "[" + std::to_string(i) + "].";
+    if (!list[i].is_object()) throw InputError(source, key + "[" + std::to_string(i) + "]", "must be a JSON object");
+    const auto c = JsonNumberArray(list[i], "centre_m", 3, source, prefix);
+    const auto h = JsonNumberArray(list[i], "half_size_m", 3, source, prefix);
+    CollisionBox b;
+    for (int k = 0; k < 3; ++k) {
+      if (std::abs(c[k]) > 1.0)
+        throw InputError(source, prefix + "centre_m[" + std::to_string(k) + "]", "outside the allowed range [-1, 1] m");
+      if (!(h[k] > 0.0 && h[k] <= 0.5))
+        throw InputError(source, prefix + "half_size_m[" + std::to_string(k) + "]", "outside the allowed range (0, 0.5] m");
+      b.centre_O_m[k] = c[k];
+      b.half_size_m[k] = h[k];
+    }
+    boxes.push_back(b);
+  }
+  return boxes;
+}
+
 }  // namespace
 
 const json& JsonRequired(const json& j, const std::string& key, const std::string& source,
@@ -143,7 +170,16 @@ ObjectDescriptor ParseObjectDescriptor(const json& j, const std::string& source,
     if (std::abs(d.upright_axis_O.norm() - 1.0) > 1e-3)
       throw InputError(source, field_prefix + "upright_axis", "must be a unit vector (norm in [0.999, 1.001])");
   }
+  if (j.contains("collision_boxes")) d.collision_boxes = ParseCollisionBoxes(j["collision_boxes"], source, field_prefix);
   return d;
+}
+
+nlohmann::ordered_json CollisionBoxesJson(const std::vector<CollisionBox>& boxes) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const CollisionBox& b : boxes)
+    out.push_back({{"centre_m", {b.centre_O_m.x(), b.centre_O_m.y(), b.centre_O_m.z()}},
+                   {"half_size_m", {b.half_size_m.x(), b.half_size_m.y(), b.half_size_m.z()}}});
+  return out;
 }
 
 ObjectCatalog LoadObjectCatalog(const std::string& catalog_path) {

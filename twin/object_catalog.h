@@ -7,6 +7,12 @@
 
 namespace twinpick::twin {
 
+// A box the twin collides with in place of the mesh's convex hull (object frame, metres).
+struct CollisionBox {
+  Eigen::Vector3d centre_O_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d half_size_m = Eigen::Vector3d::Zero();
+};
+
 // A small descriptor that lets any OBJ/STL/PLY mesh join a scene.
 struct ObjectDescriptor {
   std::string name;             // unique, [A-Za-z0-9_-]
@@ -16,7 +22,12 @@ struct ObjectDescriptor {
   double mass_kg = 0.2;         // (0, 5]
   double friction = 0.8;        // sliding friction (0, 2]
   Eigen::Vector3d upright_axis_O = Eigen::Vector3d::UnitZ();  // unit, in the object frame
+  // MuJoCo collides a mesh as its convex hull; a non-convex object (an L- or T-part) can list
+  // the boxes it is made of instead (at most kMaxCollisionBoxes). Empty: the mesh's hull.
+  std::vector<CollisionBox> collision_boxes;
 };
+
+inline constexpr int kMaxCollisionBoxes = 32;
 
 // A triangle mesh in the object frame [m] (after scale).
 struct TriangleMesh {

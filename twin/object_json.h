@@ -18,10 +18,15 @@ namespace twinpick::twin {
 //   mass_kg   number in (0, 5], required
 //   friction  number in (0, 2] (default 0.8)
 //   upright_axis  3 finite numbers with norm in [0.999, 1.001] (default [0, 0, 1])
+//   collision_boxes  optional array of at most kMaxCollisionBoxes {centre_m: 3 numbers in
+//             [-1, 1], half_size_m: 3 numbers in (0, 0.5]} in the object frame [m]
 // Throws InputError(source, field, allowed range).
 ObjectDescriptor ParseObjectDescriptor(const nlohmann::json& j, const std::string& source,
                                        const std::string& field_prefix, const std::string& base_dir,
                                        const std::string& default_name);
+
+// The descriptor's collision boxes as the JSON array ParseObjectDescriptor reads.
+nlohmann::ordered_json CollisionBoxesJson(const std::vector<CollisionBox>& boxes);
 
 // A required finite number in [lo, hi] (open ends when lo_open / hi_open).
 double JsonNumberInRange(const nlohmann::json& j, const std::string& key, double lo, double hi,

@@ -6,16 +6,18 @@
 
 #include <Eigen/Geometry>
 
+#include "twin/cell_names.h"
 #include "twin/mujoco_handles.h"
 
 namespace twinpick::twin {
 namespace {
 
-// Lowest world z of body b's geoms (mesh vertices; other geoms by their bounding radius) for the
+// Lowest world z of body b's drawn geoms (mesh vertices; other geoms by their bounding radius) for the
 // body pose (p_W, R_W).
 double LowestZ(const mjModel& m, int b, const Eigen::Vector3d& p_W, const Eigen::Quaterniond& R_W) {
   double lowest = std::numeric_limits<double>::infinity();
   for (int g = m.body_geomadr[b]; g < m.body_geomadr[b] + m.body_geomnum[b]; ++g) {
+    if (m.geom_group[g] == names::kCollisionOnlyGroup) continue;  // inside the drawn mesh
     const Eigen::Vector3d p_BG(m.geom_pos[3 * g], m.geom_pos[3 * g + 1], m.geom_pos[3 * g + 2]);
     const Eigen::Quaterniond R_BG(m.geom_quat[4 * g], m.geom_quat[4 * g + 1], m.geom_quat[4 * g + 2], m.geom_quat[4 * g + 3]);
     if (m.geom_type[g] == mjGEOM_MESH) {

@@ -29,6 +29,11 @@ std::string Vec(std::initializer_list<double> xs) {
 }
 
 
+// A mesh geom that collides with nothing (contype 0, an affinity bit no geom's contype has:
+// the cell uses 1 and the gripper 2) yet counts as non-visual, so MuJoCo still compiles the
+// convex hull that the oracle's and the validator's worlds read.
+constexpr const char* kNeverCollides = " contype=\"0\" conaffinity=\"4\"";
+
 }  // namespace
 
 std::vector<TriangleMesh> LoadSceneMeshes(const Scene& scene) {
@@ -64,13 +69,24 @@ std::string SceneToMjcfWithMeshes(const Scene& scene, const std::vector<Triangle
     assets += MeshAssetXml(body + "_mesh", meshes_O.at(i));
     const auto& c = kPalette[i % kPaletteSize];
     const Eigen::Quaterniond& q = o.R_WO;
+    const std::string friction = "friction=\"" + Num(o.descriptor.friction) + " 0.005 0.0001\" condim=\"4\"";
+    const bool boxes = !o.descriptor.collision_boxes.empty();
+    // The mesh carries the mass and the look; it collides (as its convex hull) unless boxes stand in.
     bodies += "    <body name=\"" + body + "\" pos=\"" + Vec({o.p_WO_m.x(), o.p_WO_m.y(), o.p_WO_m.z()}) +
               "\" quat=\"" + Vec({q.w(), q.x(), q.y(), q.z()}) + "\">\n" +
               "      <freejoint name=\"" + body + "_joint\"/>\n" +
               "      <geom name=\"" + body + "_geom\" type=\"mesh\" mesh=\"" + body + "_mesh\" mass=\"" +
-              Num(o.descriptor.mass_kg) + "\" friction=\"" + Num(o.descriptor.friction) +
-              " 0.005 0.0001\" condim=\"4\" rgba=\"" + Vec({c[0], c[1], c[2], 1.0}) + "\"/>\n" +
-              "    </body>\n";
+              Num(o.descriptor.mass_kg) + "\" " + friction + (boxes ? kNeverCollides : "") +
+              " rgba=\"" + Vec({c[0], c[1], c[2], 1.0}) + "\"/>\n";
+    // Collision boxes: massless, hidden (group names::kCollisionOnlyGroup), the object's friction.
+    for (size_t k = 0; k < o.descriptor.collision_boxes.size(); ++k) {
+      const CollisionBox& b = o.descriptor.collision_boxes[k];
+      bodies += "      <geom name=\"" + body + "_box" + std::to_string(k) + "\" type=\"box\" pos=\"" +
+                Vec({b.centre_O_m.x(), b.centre_O_m.y(), b.centre_O_m.z()}) + "\" size=\"" +
+                Vec({b.half_size_m.x(), b.half_size_m.y(), b.half_size_m.z()}) + "\" mass=\"0\" " + friction +
+                " group=\"" + std::to_string(names::kCollisionOnlyGroup) + "\" rgba=\"0 0 0 0\"/>\n";
+    }
+    bodies += "    </body>\n";
   }
   // Obstacles: static boxes.
   for (size_t i = 0; i < scene.obstacles.size(); ++i) {

@@ -13,6 +13,7 @@
 #include "common/input_error.h"
 #include "twin/mesh_build.h"
 #include "twin/mesh_io.h"
+#include "twin/object_json.h"
 #include "twin/scene_random.h"
 
 namespace twinpick::twin {
@@ -217,16 +218,28 @@ TriangleMesh MakeRock(PortableRng& rng, double u, bool nonconvex) {
   return DeformedSphere(axes, noise, rng.Uniform(0.08, 0.2));
 }
 
-TriangleMesh MakeLPart(PortableRng& rng, double u) {
+// A box from its XY corners and its height range.
+CollisionBox BoxFromCorners(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double z0, double z1) {
+  CollisionBox b;
+  b.centre_O_m = Eigen::Vector3d(0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()), 0.5 * (z0 + z1));
+  b.half_size_m = Eigen::Vector3d(0.5 * (hi.x() - lo.x()), 0.5 * (hi.y() - lo.y()), 0.5 * (z1 - z0));
+  return b;
+}
+
+TriangleMesh MakeLPart(PortableRng& rng, double u, std::vector<CollisionBox>* boxes) {
   const double a = Lerp(0.06, 0.16, u), b = rng.Uniform(0.05, a), t = rng.Uniform(0.02, 0.05);
   const double h = rng.Uniform(0.015, 0.05);
   // L outline in XY (counter-clockwise), fanned from the corner square; centred on its box.
   std::vector<Eigen::Vector2d> poly = {{0, 0}, {a, 0}, {a, t}, {t, t}, {t, b}, {0, b}};
-  for (auto& p : poly) p -= Eigen::Vector2d(a / 2, b / 2);
+  const Eigen::Vector2d shift(a / 2, b / 2);
+  for (auto& p : poly) p -= shift;
+  // Its two boxes: the leg along x (with the corner), the leg along y above it.
+  boxes->push_back(BoxFromCorners(Eigen::Vector2d(0, 0) - shift, Eigen::Vector2d(a, t) - shift, 0.0, h));
+  boxes->push_back(BoxFromCorners(Eigen::Vector2d(0, t) - shift, Eigen::Vector2d(t, b) - shift, 0.0, h));
   return ExtrudePolygonFrom(poly, Eigen::Vector2d(t / 2 - a / 2, t / 2 - b / 2), 0.0, h, 2);
 }
 
-TriangleMesh MakeTPart(PortableRng& rng, double u) {
+TriangleMesh MakeTPart(PortableRng& rng, double u, std::vector<CollisionBox>* boxes) {
   const double w = Lerp(0.08, 0.16, u), s = rng.Uniform(0.05, 0.12);
   const double tb = rng.Uniform(0.02, 0.045), ts = rng.Uniform(0.02, 0.045), h = rng.Uniform(0.015, 0.05);
   // T outline: the stem from y = 0 up into the bar across the top; fanned from the junction.
@@ -234,10 +247,14 @@ TriangleMesh MakeTPart(PortableRng& rng, double u) {
                                        {w / 2, s + tb}, {-w / 2, s + tb}, {-w / 2, s}, {-ts / 2, s}};
   const double yc = 0.5 * (s + tb);
   for (auto& p : poly) p.y() -= yc;
+  // Its two boxes: the stem, the bar across its top.
+  boxes->push_back(BoxFromCorners({-ts / 2, -yc}, {ts / 2, s - yc}, 0.0, h));
+  boxes->push_back(BoxFromCorners({-w / 2, s - yc}, {w / 2, s + tb - yc}, 0.0, h));
   return ExtrudePolygonFrom(poly, Eigen::Vector2d(0, s + tb / 2 - yc), 0.0, h, 2);
 }
 
-TriangleMesh MakeWideShape(const std::string& category, PortableRng& rng, double u) {
+// One shape of a family; the L- and T-parts also give the boxes they are made of.
+TriangleMesh MakeWideShape(const std::string& category, PortableRng& rng, double u, std::vector<CollisionBox>* boxes) {
   if (category == "box") return MakeBox(rng, u);
   if (category == "cylinder") return MakeCylinder(rng, u);
   if (category == "bottle") return MakeBottle(rng, u);
@@ -250,16 +267,18 @@ TriangleMesh MakeWideShape(const std::string& category, PortableRng& rng, double
   if (category == "torus") return MakeTorus(rng, u);
   if (category == "rock") return MakeRock(rng, u, false);
   if (category == "rock_nonconvex") return MakeRock(rng, u, true);
-  if (category == "lpart") return MakeLPart(rng, u);
-  if (category == "tpart") return MakeTPart(rng, u);
+  if (category == "lpart") return MakeLPart(rng, u, boxes);
+  if (category == "tpart") return MakeTPart(rng, u, boxes);
   throw std::invalid_argument("unknown wide object category: " + category);
 }
 
-// Move the mesh so that its lowest point is at z = 0 and its footprint box is centred on 0.
-void ToBaseCentreOrigin(TriangleMesh& mesh) {
+// Move the mesh (and its collision boxes) so that its lowest point is at z = 0 and its footprint
+// box is centred on 0.
+void ToBaseCentreOrigin(TriangleMesh& mesh, std::vector<CollisionBox>& boxes) {
   const Eigen::AlignedBox3d box = MeshBounds(mesh);
   const Eigen::Vector3d shift(-box.center().x(), -box.center().y(), -box.min().z());
   for (auto& v : mesh.vertices_m) v += shift;
+  for (auto& b : boxes) b.centre_O_m += shift;
 }
 
 std::uint64_t WideShapeSeed(int family_index, bool eval, int index) {
@@ -290,8 +309,9 @@ GeneratedObject GenerateWideObject(const std::string& category, int index, bool 
   const double u = DrawPrimary(rng, eval);
   if (u_primary) *u_primary = u;
   GeneratedObject o;
-  o.mesh = MakeWideShape(category, rng, u);
-  ToBaseCentreOrigin(o.mesh);
+  std::vector<CollisionBox>& boxes = o.descriptor.collision_boxes;
+  o.mesh = MakeWideShape(category, rng, u, &boxes);
+  ToBaseCentreOrigin(o.mesh, boxes);
   // Blobs whose noise grew them past the 2F-85's stroke in both horizontal directions shrink
   // until one fits (66 mm: the 80 mm usable stroke less the bumps of the surface), so every object is graspable.
   if (category == "fruit" || category == "rock" || category == "rock_nonconvex") {
@@ -302,6 +322,8 @@ GeneratedObject GenerateWideObject(const std::string& category, int index, bool 
   }
   // Round to the OBJ files' micrometre precision so the file and the memory agree.
   for (auto& v : o.mesh.vertices_m) v = (v * 1e6).array().round() / 1e6;
+  for (auto& b : boxes)
+    for (Eigen::Vector3d* x : {&b.centre_O_m, &b.half_size_m}) *x = (*x * 1e6).array().round() / 1e6;
   if (!IsClosedOriented(o.mesh)) throw std::logic_error("generated mesh is not closed: " + category);
   o.size_m = MeshBounds(o.mesh).sizes();
   // Mass from the family density with a random fill / material factor, inside the range.
@@ -369,6 +391,7 @@ void WriteWideObjectAssets(const std::string& out_dir,
              {"size_m", {o.size_m.x(), o.size_m.y(), o.size_m.z()}},
              {"primary_parameter", kWideFamilies[f].primary_parameter},
              {"u_primary", std::round(u * 1e4) / 1e4}});
+        if (!d.collision_boxes.empty()) catalog[o.split].back()["collision_boxes"] = CollisionBoxesJson(d.collision_boxes);
         ++count;
         if (progress) {
           char line[256];

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 
 #include "planner/scripted/tcp_ik.h"
+#include "twin/cell_names.h"
 #include "twin/gripper_state.h"
 #include "common/input_error.h"
 
@@ -25,12 +26,12 @@ struct Segment {
 
 double Quintic(double s) { return s * s * s * (10.0 - 15.0 * s + 6.0 * s * s); }
 
-// World-frame vertices of every mesh/primitive geom of a body (meshes: all vertices; other
+// World-frame vertices of every drawn mesh/primitive geom of a body (meshes: all vertices; other
 // geoms: their bounding-box corners).
 std::vector<Eigen::Vector3d> BodyVerticesW(const mjModel& m, const mjData& d, int body) {
   std::vector<Eigen::Vector3d> out;
   for (int g = 0; g < m.ngeom; ++g) {
-    if (m.geom_bodyid[g] != body) continue;
+    if (m.geom_bodyid[g] != body || m.geom_group[g] == twin::names::kCollisionOnlyGroup) continue;
     const Eigen::Vector3d p(d.geom_xpos[3 * g], d.geom_xpos[3 * g + 1], d.geom_xpos[3 * g + 2]);
     const Eigen::Matrix3d R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d.geom_xmat + 9 * g);
     if (m.geom_type[g] == mjGEOM_MESH) {

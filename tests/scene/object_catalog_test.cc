@@ -136,7 +136,27 @@ TEST_F(Descriptor, DefaultsFillOptionalFields) {
   EXPECT_EQ(d.upright_axis_O, Eigen::Vector3d::UnitZ());
 }
 
+TEST_F(Descriptor, CollisionBoxesAreReadInMetres) {
+  const ObjectDescriptor d = LoadObjectDescriptor(Write(
+      R"({"mesh": "box.obj", "mass_kg": 0.3,
+          "collision_boxes": [{"centre_m": [0, 0, 0.04], "half_size_m": [0.02, 0.02, 0.04]},
+                              {"centre_m": [0.01, 0, 0.02], "half_size_m": [0.01, 0.02, 0.02]}]})"));
+  ASSERT_EQ(d.collision_boxes.size(), 2u);
+  EXPECT_EQ(d.collision_boxes[1].centre_O_m, Eigen::Vector3d(0.01, 0, 0.02));
+  EXPECT_EQ(d.collision_boxes[0].half_size_m, Eigen::Vector3d(0.02, 0.02, 0.04));
+  EXPECT_TRUE(LoadObjectDescriptor(Write(R"({"mesh": "box.obj", "mass_kg": 0.3})")).collision_boxes.empty());
+}
+
 TEST_F(Descriptor, BadFieldsNameFileFieldAndRange) {
+  ExpectError(R"({"mesh": "box.obj", "mass_kg": 0.2, "collision_boxes": []})", "collision_boxes");
+  ExpectError(R"({"mesh": "box.obj", "mass_kg": 0.2, "collision_boxes": [{"centre_m": [0, 0, 0]}]})",
+              "collision_boxes[0].half_size_m");
+  ExpectError(R"({"mesh": "box.obj", "mass_kg": 0.2,
+                  "collision_boxes": [{"centre_m": [0, 0, 0], "half_size_m": [0.01, 0, 0.01]}]})",
+              "collision_boxes[0].half_size_m[1]");
+  ExpectError(R"({"mesh": "box.obj", "mass_kg": 0.2,
+                  "collision_boxes": [{"centre_m": [0, 3, 0], "half_size_m": [0.01, 0.01, 0.01]}]})",
+              "collision_boxes[0].centre_m[1]");
   ExpectError(R"({"mesh": "box.obj", "mass_kg": 7.5})", "mass_kg");
   ExpectError(R"({"mesh": "box.obj", "mass_kg": 0})", "mass_kg");
   ExpectError(R"({"mesh": "box.obj"})", "mass_kg");

@@ -36,6 +36,11 @@ void ExpectSameScene(const Scene& a, const Scene& b) {
     EXPECT_EQ(x.descriptor.mass_kg, y.descriptor.mass_kg);
     EXPECT_EQ(x.descriptor.friction, y.descriptor.friction);
     EXPECT_EQ(x.descriptor.upright_axis_O, y.descriptor.upright_axis_O);
+    ASSERT_EQ(x.descriptor.collision_boxes.size(), y.descriptor.collision_boxes.size());
+    for (size_t k = 0; k < x.descriptor.collision_boxes.size(); ++k) {
+      EXPECT_EQ(x.descriptor.collision_boxes[k].centre_O_m, y.descriptor.collision_boxes[k].centre_O_m);
+      EXPECT_EQ(x.descriptor.collision_boxes[k].half_size_m, y.descriptor.collision_boxes[k].half_size_m);
+    }
     EXPECT_EQ(x.p_WO_m, y.p_WO_m);
     EXPECT_EQ(x.R_WO.coeffs(), y.R_WO.coeffs());
   }
@@ -59,6 +64,24 @@ TEST(SceneJson, RoundTripIsExact) {
   int files = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir.str())) files += e.is_regular_file();
   EXPECT_EQ(files, 2);
+}
+
+TEST(SceneJson, CollisionBoxesRoundTrip) {
+  TempDir dir;
+  Scene s = CachedScene(1, 7);
+  CollisionBox b;
+  b.centre_O_m = Eigen::Vector3d(0.0125, -0.003, 0.02);
+  b.half_size_m = Eigen::Vector3d(0.01, 0.015, 0.02);
+  s.objects[0].descriptor.collision_boxes = {b, b};
+  s.objects[0].descriptor.collision_boxes[1].centre_O_m.x() = -0.0125;
+  SaveSceneJson(s, dir.Path("scene.json"));
+  const Scene back = LoadSceneJson(dir.Path("scene.json"));
+  ASSERT_EQ(back.objects[0].descriptor.collision_boxes.size(), 2u);
+  ExpectSameScene(s, back);
+  // Objects without boxes write no field.
+  const nlohmann::json j = nlohmann::json::parse(ReadText(dir.Path("scene.json")));
+  EXPECT_TRUE(j["objects"][0].contains("collision_boxes"));
+  EXPECT_FALSE(j["objects"][1].contains("collision_boxes"));
 }
 
 TEST(SceneJson, MeshPathsAreRelativeToAssetsInsideAndAbsoluteOutside) {

@@ -58,6 +58,36 @@ TEST(WideObjectSet, FamiliesSplitByPrimaryParameter) {
   EXPECT_THROW(GenerateWideObject("teapot", 1, false, 1), std::invalid_argument);
 }
 
+TEST(WideObjectSet, LAndTPartsAreTheirCollisionBoxes) {
+  int parts = 0;
+  for (const GeneratedObject& o : GenerateWideObjectSet()) {
+    SCOPED_TRACE(o.descriptor.name);
+    const auto& boxes = o.descriptor.collision_boxes;
+    const bool part = o.descriptor.category == "lpart" || o.descriptor.category == "tpart";
+    // Only the non-convex plates stand in boxes for their hull.
+    if (!part) {
+      EXPECT_TRUE(boxes.empty());
+      continue;
+    }
+    ++parts;
+    ASSERT_EQ(boxes.size(), 2u);
+    // Two boxes that fill the mesh: inside its bounds, their volumes add up to the mesh's.
+    const Eigen::AlignedBox3d bounds = MeshBounds(o.mesh);
+    double volume_m3 = 0.0;
+    for (const CollisionBox& b : boxes) {
+      EXPECT_TRUE(bounds.contains(b.centre_O_m - b.half_size_m + Eigen::Vector3d::Constant(1e-6)));
+      EXPECT_TRUE(bounds.contains(b.centre_O_m + b.half_size_m - Eigen::Vector3d::Constant(1e-6)));
+      volume_m3 += 8.0 * b.half_size_m.prod();
+    }
+    EXPECT_NEAR(volume_m3, MeshVolume(o.mesh), 1e-3 * MeshVolume(o.mesh));
+    // They touch along a face and do not overlap.
+    const Eigen::AlignedBox3d a(boxes[0].centre_O_m - boxes[0].half_size_m, boxes[0].centre_O_m + boxes[0].half_size_m);
+    const Eigen::AlignedBox3d c(boxes[1].centre_O_m - boxes[1].half_size_m, boxes[1].centre_O_m + boxes[1].half_size_m);
+    EXPECT_LT(a.intersection(c).volume(), 1e-9);
+  }
+  EXPECT_EQ(parts, 2 * (kWideTrainPerFamily + kWideEvalPerFamily));
+}
+
 TEST(WideObjectSet, ShippedAssetsMatchTheGenerator) {
   TempDir dir;
   WriteWideObjectAssets(dir.str());

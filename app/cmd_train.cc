@@ -27,6 +27,9 @@ void RegisterTrainCommand(CLI::App& app, int& exit_code) {
   cmd->add_flag("--diffusion-only", f->diffusion_only, "train the diffusion model alone (ablation: no detector loss)");
   cmd->add_flag("--no-bin-conditioning", f->no_bin_conditioning, "ablation: the GRS-bin input is always zero");
   cmd->add_flag("--resume", f->opt.resume, "continue from the checkpoint (same scenes, model, optimiser, position)");
+  cmd->add_option("--init", f->opt.init_weights,
+                  "fine-tune: start from this weights file instead of a random initialisation (a --resume run "
+                  "continues from its checkpoint instead)");
   cmd->add_option("--val-fraction", f->opt.val_fraction, "share of scenes held out for validation, (0, 0.5] (default 0.1)");
   cmd->add_option("--seed", f->opt.seed, "seed of the initialisation, split and noise (default 1)");
   cmd->add_option("--threads", f->opt.threads, "LibTorch intra-op threads, [1, 64] (default 2)");

@@ -51,6 +51,8 @@ Eigen::VectorXf ConditionVector(const DetectorVolumes& volumes, int grs_bin, boo
 
 // The module's implementations of the public functions (torch_module.h), one per table entry.
 std::unique_ptr<GraspNetworks> LoadNetworksImpl(const std::string& path);
+// Copy a weights file's tensors into model (fine-tuning from it); checks as LoadNetworksImpl.
+void LoadWeightsIntoImpl(const std::string& path, GraspModel& model);
 std::unique_ptr<GraspNetworks> CreateUntrainedNetworks(std::uint64_t seed);
 void SaveNetworksImpl(const GraspNetworks& nets, const ModelInfo& info, const std::string& path);
 void SaveNetworksWithDefectImpl(const GraspNetworks& nets, const std::string& path, const WeightsFileDefect& defect);

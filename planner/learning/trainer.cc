@@ -469,6 +469,11 @@ TrainResult TrainImpl(const std::vector<TrainingScene>& scenes, const TrainOptio
 
   // Model and optimiser (diffusion-only: the FF heads are left out of the optimiser).
   GraspModel model = internal::MakeModel(opt.seed);
+  // Fine-tuning starts from a weights file (a resumed run takes the checkpoint's model below).
+  if (!resuming && !opt.init_weights.empty()) {
+    internal::LoadWeightsIntoImpl(opt.init_weights, model);
+    log << "initialised from " << opt.init_weights << "\n";
+  }
   model->train();
   std::vector<torch::Tensor> params;
   const std::vector<torch::Tensor> heads = model->detector->HeadParameters();

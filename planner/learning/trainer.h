@@ -31,6 +31,7 @@ struct TrainOptions {
   std::string out_path;             // final weights file
   std::string checkpoint_path;      // empty: out_path + ".ckpt"
   bool resume = false;
+  std::string init_weights;         // fine-tune: start from this weights file (ignored on resume)
   std::string dataset_id;
   // Throws twinpick::InputError("--<flag>", ...) for a value out of range.
   void Validate() const;

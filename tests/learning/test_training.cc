@@ -137,6 +137,43 @@ TEST(Training, FewStepsLowerTheLossOnTwoSamples) {
   EXPECT_LE(f.critic_accuracy, 1.0);
 }
 
+TEST(Training, FineTuningStartsFromTheInitWeights) {
+  SyntheticData data(3);
+  TrainOptions opt;
+  opt.epochs = 20;
+  opt.batch_scenes = 2;
+  opt.threads = 1;
+  opt.learning_rate = 3e-3;
+  opt.seed = 4;
+  opt.progress_every = 100;
+  opt.out_path = data.dir + "/trained.pt";
+  std::ostringstream log;
+  ASSERT_EQ(Train(data.scenes, opt, log).status, TrainStatus::kFinished) << log.str();
+  const auto trained = GraspNetworks::Load(opt.out_path);
+  // One more epoch at a vanishing rate from the trained file keeps its losses; from scratch
+  // (another seed's initialisation) the same epoch does not reach them.
+  TrainOptions tune = opt;
+  tune.epochs = 1;
+  tune.learning_rate = 1e-9;
+  tune.init_weights = opt.out_path;
+  tune.out_path = data.dir + "/tuned.pt";
+  ASSERT_EQ(Train(data.scenes, tune, log).status, TrainStatus::kFinished) << log.str();
+  EXPECT_NE(log.str().find("initialised from " + opt.out_path), std::string::npos);
+  TrainOptions scratch = tune;
+  scratch.init_weights.clear();
+  scratch.out_path = data.dir + "/scratch.pt";
+  ASSERT_EQ(Train(data.scenes, scratch, log).status, TrainStatus::kFinished);
+  const LossTerms l_trained = EvaluateLosses(*trained, data.scenes, true, true, 11);
+  const LossTerms l_tuned = EvaluateLosses(*GraspNetworks::Load(tune.out_path), data.scenes, true, true, 11);
+  const LossTerms l_scratch = EvaluateLosses(*GraspNetworks::Load(scratch.out_path), data.scenes, true, true, 11);
+  EXPECT_NEAR(l_tuned.total, l_trained.total, 1e-4 * l_trained.total);
+  EXPECT_GT(l_scratch.total, 1.2 * l_trained.total);
+  // A missing init file is an InputError naming it.
+  tune.init_weights = data.dir + "/none.pt";
+  tune.out_path = data.dir + "/x.pt";
+  EXPECT_THROW(Train(data.scenes, tune, log), twinpick::InputError);
+}
+
 TEST(TrainingData, InvalidGraspsAndNegativePointsAreKeptForTheCritic) {
   SyntheticData data(1);
   const TrainingScene& s = data.scenes[0];

@@ -57,6 +57,8 @@ TrainStatus RunTraining(TrainingRun& f, std::ostream& log, const std::atomic<boo
   opt.checkpoint_path = f.checkpoint;
   opt.Validate();
   if (f.max_scenes < 0) throw twinpick::InputError("--max-scenes", "", "must be >= 0 (0: all)");
+  if (!opt.init_weights.empty() && !fs::is_regular_file(opt.init_weights))
+    throw twinpick::InputError("--init", "", "weights file '" + opt.init_weights + "' not found");
   const fs::path out_dir = fs::path(f.out).parent_path();
   if (!out_dir.empty() && !fs::is_directory(out_dir))
     throw twinpick::InputError("--out", "", "folder '" + out_dir.string() + "' does not exist");
@@ -101,7 +103,8 @@ TrainStatus RunTraining(TrainingRun& f, std::ostream& log, const std::atomic<boo
   std::ostringstream report;
   report << "{\n  \"weights\": \"" << f.out << "\",\n  \"dataset\": \"" << opt.dataset_id
          << "\",\n  \"joint_training\": " << (opt.joint ? "true" : "false")
-         << ",\n  \"bin_conditioning\": " << (opt.bin_conditioning ? "true" : "false") << ",\n  \"epochs\": "
+         << ",\n  \"bin_conditioning\": " << (opt.bin_conditioning ? "true" : "false")
+         << ",\n  \"init_weights\": \"" << opt.init_weights << "\",\n  \"epochs\": "
          << opt.epochs << ",\n  \"train_scenes\": " << result.train_scenes.size() << ",\n  \"val_scenes\": "
          << result.val_scenes.size() << ",\n  \"train_poses\": " << result.train_poses
          << ",\n  \"wall_s_this_run\": " << result.wall_s << ",\n  \"history\": [";

@@ -145,64 +145,86 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
     });
     result.timings_s["denoising"] += Since(t0);
     for (const double s : network_s) result.timings_s["denoising_network"] += s;  // thread time, summed
-    t0 = Clock::now();
-    parallel::ParallelFor(n, threads, [&](int i) { problems[i].Polish(o.polish_iterations); });
     world.collision->SetIgnored(world.target_shape, GraspIgnoredLinks(), false);
-    result.timings_s["polish"] += Since(t0);
-    for (const DenoisingProblem& p : problems) {
-      result.denoising_qp_solves += p.qp_solves();
-      result.denoising_steps += p.steps();
-    }
-
-    // Selection: converged, validness mask at the pick TCP voxel, pose critic, GRS sort.
+    // Selection before the polish (which holds the pick TCP where the reverse process left it):
+    // the validness mask at the pick TCP voxel, the pose critic, the GRS sort.
     t0 = Clock::now();
-    std::vector<PlanCandidate> passed_voxel_mask;  // converged, placed to spec, voxel validness
+    std::vector<PlanCandidate> passed_voxel_mask;  // inside the cube, voxel validness
+    std::vector<int> problem_of;                   // the candidate's problem
     for (size_t i = 0; i < problems.size(); ++i) {
       PlanCandidate c;
-      c.configs = problems[i].Configurations();
-      const ResolvedPlace& place = places[i % places.size()];
-      if (!c.configs.ok || !PlaceMeetsSpec(place, c.configs.X_WO_place, world.upright_axis_O)) continue;
-      ++outcome.converged;
       c.X_WH_pick = problems[i].HandPose(0);
       const VoxelScores s = ScoresAt(*volumes, c.X_WH_pick.translation());
       c.validness = s.validness;
       c.grs_N = s.grs_N;
       c.grs_bin = bin;
-      c.place_index = place.index;
+      c.place_index = places[i % places.size()].index;
       if (o.ablations.validness_mask && (!s.inside || s.validness < o.validness_threshold)) continue;
       passed_voxel_mask.push_back(c);
+      problem_of.push_back(static_cast<int>(i));
     }
     // The pose critic on the whole pick pose (weights that hold one), in one batch.
     std::vector<PlanCandidate> survivors;
+    std::vector<int> survivor_problem;
     if (use_critic && !passed_voxel_mask.empty()) {
       std::vector<Eigen::Isometry3d> X;
       for (const PlanCandidate& c : passed_voxel_mask) X.push_back(c.X_WH_pick);
       const std::vector<float> p = request.networks->PoseValidness(*volumes, X);
       for (size_t i = 0; i < passed_voxel_mask.size(); ++i) {
         passed_voxel_mask[i].pose_validness = p[i];
-        if (p[i] >= o.critic_threshold) survivors.push_back(passed_voxel_mask[i]);
+        if (p[i] < o.critic_threshold) continue;
+        survivors.push_back(passed_voxel_mask[i]);
+        survivor_problem.push_back(problem_of[i]);
       }
     } else {
       survivors = std::move(passed_voxel_mask);
+      survivor_problem = problem_of;
     }
-    if (o.ablations.grs_sorting)
-      std::stable_sort(survivors.begin(), survivors.end(),
-                       [](const PlanCandidate& a, const PlanCandidate& b) { return a.grs_N > b.grs_N; });
-    outcome.survivors = static_cast<int>(survivors.size());
-    result.survivors += outcome.survivors;
-    total_converged += outcome.converged;
+    if (o.ablations.grs_sorting) {
+      std::vector<int> order(survivors.size());
+      for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+      std::stable_sort(order.begin(), order.end(),
+                       [&](int a, int b) { return survivors[a].grs_N > survivors[b].grs_N; });
+      std::vector<PlanCandidate> sorted;
+      std::vector<int> sorted_problem;
+      for (const int i : order) sorted.push_back(survivors[i]), sorted_problem.push_back(survivor_problem[i]);
+      survivors = std::move(sorted);
+      survivor_problem = std::move(sorted_problem);
+    }
     result.timings_s["selection"] += Since(t0);
-
-    // Dense motion for the survivors in order; the first that passes wins.
+    // Polish a candidate when its turn comes (the couplings and the place converge with the pick
+    // held); one that does not converge or misses the place spec makes way for the next.
+    std::vector<char> polished(problems.size(), 0);
+    const auto polish = [&](int i) {
+      const auto t_polish = Clock::now();
+      world.collision->SetIgnored(world.target_shape, GraspIgnoredLinks(), true);
+      problems[i].Polish(o.polish_iterations);
+      world.collision->SetIgnored(world.target_shape, GraspIgnoredLinks(), false);
+      polished[i] = 1;
+      result.timings_s["polish"] += Since(t_polish);
+    };
+    // Dense motion for the converged survivors in order; the first that passes wins.
     t0 = Clock::now();
+    double polish_in_motion_s = 0.0;
+    std::vector<PlanCandidate> tried;  // converged survivors, in order
     for (size_t i = 0; i < survivors.size(); ++i) {
       if (outcome.motion_attempts >= o.max_motion_attempts) break;
+      const int problem = survivor_problem[i];
+      const double polish_before_s = result.timings_s["polish"];
+      polish(problem);
+      polish_in_motion_s += result.timings_s["polish"] - polish_before_s;
+      PlanCandidate& c = survivors[i];
+      c.configs = problems[problem].Configurations();
+      c.X_WH_pick = problems[problem].HandPose(0);
+      if (!c.configs.ok || !PlaceMeetsSpec(places[problem % places.size()], c.configs.X_WO_place, world.upright_axis_O))
+        continue;
+      tried.push_back(c);
       ++outcome.motion_attempts;
       ++result.pick_trajectory_solves;
       ++result.place_trajectory_solves;
-      motion_options.carried_capsules_T = CarriedCapsules_T(world, survivors[i].X_WH_pick);
+      motion_options.carried_capsules_T = CarriedCapsules_T(world, c.X_WH_pick);
       const motion::PickPlaceMotion motion = motion::BuildPickPlaceMotion(
-          *world.kin, *world.collision, survivors[i].configs, world.q_ready_rad, world.q_ready_rad, motion_options);
+          *world.kin, *world.collision, c.configs, world.q_ready_rad, world.q_ready_rad, motion_options);
       for (const auto& [stage, s] : motion.timings_s) result.timings_s["motion_" + stage] += s;
       if (!motion.ok) {
         outcome.motion_failure = IsPrmStage(motion.failed_stage) ? FailureClass::kPrm : FailureClass::kTrajectory;
@@ -219,18 +241,42 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
       }
       result.ok = true;
       result.plan = motion.trajectory;
-      result.chosen = survivors[i];
-      for (size_t j = 0; j < survivors.size(); ++j)
-        if (j != i) result.alternatives.push_back(survivors[j]);
+      result.chosen = c;
+      for (size_t j = i + 1; j < survivors.size(); ++j) result.alternatives.push_back(survivors[j]);
       result.grs_bin_used = bin;
-      result.message = "candidate " + std::to_string(i + 1) + " of " + std::to_string(survivors.size()) +
-                       " survivors (bin " + std::to_string(bin) + "), GRS " + std::to_string(survivors[i].grs_N) +
-                       " N, validness " + std::to_string(survivors[i].validness);
+      result.message = "candidate " + std::to_string(tried.size()) + " of " + std::to_string(survivors.size()) +
+                       " survivors (bin " + std::to_string(bin) + "), GRS " + std::to_string(c.grs_N) +
+                       " N, validness " + std::to_string(c.validness);
       break;
     }
-    const double motion_s = Since(t0);
+    const double motion_s = Since(t0) - polish_in_motion_s;
     result.timings_s["motion"] += motion_s;
     result.trajectory_ik_s += motion_s;
+    // No motion attempt in any bin yet: polish the rest too, so that a failed plan can say how
+    // many candidates converged (invalid grasp) or none did (IK).
+    if (!result.ok && outcome.motion_attempts == 0 && last.motion_attempts == 0) {
+      std::vector<int> rest;
+      for (int i = 0; i < n; ++i)
+        if (!polished[i]) rest.push_back(i);
+      const auto t_rest = Clock::now();
+      world.collision->SetIgnored(world.target_shape, GraspIgnoredLinks(), true);
+      parallel::ParallelFor(static_cast<int>(rest.size()), threads,
+                            [&](int k) { problems[rest[k]].Polish(o.polish_iterations); });
+      world.collision->SetIgnored(world.target_shape, GraspIgnoredLinks(), false);
+      result.timings_s["polish"] += Since(t_rest);
+      for (int i = 0; i < n; ++i) {
+        const diffik::PickPlaceConfigurations configs = problems[i].Configurations();
+        if (configs.ok && PlaceMeetsSpec(places[i % places.size()], configs.X_WO_place, world.upright_axis_O))
+          ++outcome.converged;
+      }
+    }
+    for (const DenoisingProblem& p : problems) {
+      result.denoising_qp_solves += p.qp_solves();
+      result.denoising_steps += p.steps();
+    }
+    outcome.survivors = static_cast<int>(survivors.size());
+    result.survivors += outcome.survivors;
+    total_converged += outcome.converged;
     if (result.ok) break;
     // Keep the most advanced failure across bins.
     if (outcome.motion_attempts > 0 || last.motion_attempts == 0) last = outcome;

@@ -1,9 +1,11 @@
 #pragma once
 // The paper's planner (FACTS §1): constrained denoising of a batch of candidates, each a coupled
 // six-configuration QP stepped once per denoising step with the network's twist driving the pick
-// (denoising_step.h); then the validness mask at the pick TCP voxel, GRS sorting, the dense
-// motion (motion::BuildPickPlaceMotion) and the first candidate that passes wins. GRS bins: the
-// highest first, the lower ones only when no candidate of the higher bin yields a plan.
+// (denoising_step.h); then the validness mask at the pick TCP voxel, the pose critic, GRS
+// sorting; the survivors in that order are polished (the couplings and the place converge with
+// the pick TCP held) one at a time, and the first converged one whose dense motion
+// (motion::BuildPickPlaceMotion) passes wins. GRS bins: the highest first, the lower ones only
+// when no candidate of the higher bin yields a plan.
 #include <string>
 
 #include "planner/learning/grasp_networks.h"
@@ -24,7 +26,8 @@ class DiffusionPlanner : public PickPlacePlanner {
   std::string name() const override { return "diffusion"; }
   // Timings (s): tsdf, world_model (collision_world: its depth part), detect, initial_configurations, denoising (of which
   // denoising_network: the twists), polish, selection,
-  // motion, total. Counts: candidates (all bins), survivors, pick/place trajectory solves (one
+  // motion (without the polish inside it), total. Counts: candidates (all bins), survivors (after
+  // the mask and the critic, before the polish), pick/place trajectory solves (one
   // each per motion attempt), trajectory_ik_s (motion time).
   PickPlaceResult Plan(const PickPlaceRequest& request) const override;
 };

@@ -145,7 +145,7 @@ struct PickPlaceResult {
   std::string message;
   twinpick::JointTrajectory plan;              // the chosen plan (empty when !ok)
   PlanCandidate chosen;
-  std::vector<PlanCandidate> alternatives; // the other survivors, best first (configs only)
+  std::vector<PlanCandidate> alternatives; // the survivors after the chosen one, best first (diffusion: not polished)
   std::map<std::string, double> timings_s; // per stage, and "total"
   int candidates = 0;                      // diffusion: denoised candidates; baseline: detector grasps
   int survivors = 0;                       // after the validness mask / hand-region test

@@ -90,17 +90,23 @@ TEST(TrainingData, LabelsFromASampleFile) {
   EXPECT_EQ(GrsBinOf(30.5), 2);
 }
 
-TEST(Training, FewStepsLowerTheLossOnTwoSamples) {
-  SyntheticData data(3);   // 2 train + 1 val
+// A short joint run on the synthetic scenes: batches of 2, one thread, a high rate.
+TrainOptions SmallRun(const std::string& out_path, int epochs) {
   TrainOptions opt;
-  opt.epochs = 30;
+  opt.epochs = epochs;
   opt.batch_scenes = 2;
   opt.threads = 1;
   opt.learning_rate = 3e-3;
   opt.seed = 4;
-  opt.out_path = data.dir + "/nets.pt";
-  opt.dataset_id = "synthetic";
   opt.progress_every = 100;
+  opt.out_path = out_path;
+  return opt;
+}
+
+TEST(Training, FewStepsLowerTheLossOnTwoSamples) {
+  SyntheticData data(3);   // 2 train + 1 val
+  TrainOptions opt = SmallRun(data.dir + "/nets.pt", 30);
+  opt.dataset_id = "synthetic";
   std::ostringstream log;
   const auto before = GraspNetworks::CreateUntrained(opt.seed);
   const TrainResult r = Train(data.scenes, opt, log);
@@ -139,14 +145,7 @@ TEST(Training, FewStepsLowerTheLossOnTwoSamples) {
 
 TEST(Training, FineTuningStartsFromTheInitWeights) {
   SyntheticData data(3);
-  TrainOptions opt;
-  opt.epochs = 20;
-  opt.batch_scenes = 2;
-  opt.threads = 1;
-  opt.learning_rate = 3e-3;
-  opt.seed = 4;
-  opt.progress_every = 100;
-  opt.out_path = data.dir + "/trained.pt";
+  const TrainOptions opt = SmallRun(data.dir + "/trained.pt", 20);
   std::ostringstream log;
   ASSERT_EQ(Train(data.scenes, opt, log).status, TrainStatus::kFinished) << log.str();
   const auto trained = GraspNetworks::Load(opt.out_path);

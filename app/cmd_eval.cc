@@ -67,6 +67,9 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("--ff-threshold", config->ff_threshold,
                   "baseline: the FF detector's quality threshold, [0, 1] (default: the planner's 0.7; docs/results.md)");
+  cmd->add_option("--critic-threshold", config->critic_threshold,
+                  "diffusion: the pose critic's probability a survivor needs, [0, 1] (default: the planner's 0.5; "
+                  "docs/results.md)");
   cmd->add_option("--merge", *merge, "join these evaluation folders into --out instead of running")->expected(1, -1);
   auto allow_mismatch = std::make_shared<bool>(false);
   cmd->add_flag("--allow-provenance-mismatch", *allow_mismatch,

@@ -260,7 +260,28 @@ TEST(EvaluationConfig, ShardsAndFlagsAreChecked) {
          x.ff_threshold = 1.5;
        },
        "--ff-threshold"},
+      {[](workflows::EvaluationConfig& x) { x.critic_threshold = 0.7; }, "--critic-threshold"},  // diffusion only
+      {[](workflows::EvaluationConfig& x) {
+         x.planner = "diffusion";
+         x.critic_threshold = -0.5;
+       },
+       "--critic-threshold"},
+      {[](workflows::EvaluationConfig& x) {
+         x.planner = "diffusion";
+         x.no_pose_critic = true;
+         x.critic_threshold = 0.7;
+       },
+       "--critic-threshold"},
       {[](workflows::EvaluationConfig& x) { x.out_dir.clear(); }, "--out"}};
+  // So is a diffusion critic threshold.
+  workflows::EvaluationConfig d = c;
+  d.planner = "diffusion";
+  d.critic_threshold = 0.85;
+  EXPECT_NO_THROW(d.Validate());
+  EXPECT_NE(d.Command().find("--critic-threshold 0.85"), std::string::npos) << d.Command();
+  EXPECT_NE(d.Label().find("critic threshold 0.85"), std::string::npos) << d.Label();
+  EXPECT_EQ(workflows::ConfigFromJson(d.GroupIdentity(), "test").critic_threshold, 0.85);
+  EXPECT_FALSE(c.GroupIdentity().contains("critic_threshold"));
   // A baseline threshold is part of the command, the identity and the label, and survives the JSON.
   workflows::EvaluationConfig b = c;
   b.planner = "baseline";

@@ -102,6 +102,7 @@ PlanSceneOptions EvalPlanOptions(const EvaluationConfig& config) {
   options.planner.ablations.pose_critic = !config.no_pose_critic;
   options.planner.ablations.bin_conditioning = !config.no_bin_conditioning;
   if (config.ff_threshold >= 0.0) options.planner.ff_quality_threshold = config.ff_threshold;
+  if (config.critic_threshold >= 0.0) options.planner.critic_threshold = config.critic_threshold;
   options.sensors.depth_noise = config.depth_noise;
   options.sensors.pose_error = twin::ParsePoseErrorModel(config.pose_error);
   options.planner.threads = config.threads;
@@ -189,6 +190,14 @@ void EvaluationConfig::Validate() const {
     if (!(ff_threshold >= 0.0 && ff_threshold <= 1.0))
       throw twinpick::InputError("--ff-threshold", "ff_threshold", "must be in [0, 1]");
   }
+  if (critic_threshold != -1.0) {
+    if (planner != "diffusion")
+      throw twinpick::InputError("--critic-threshold", "planner", "applies to --planner diffusion only (got " + planner + ")");
+    if (no_pose_critic)
+      throw twinpick::InputError("--critic-threshold", "no_pose_critic", "cannot be combined with --no-pose-critic");
+    if (!(critic_threshold >= 0.0 && critic_threshold <= 1.0))
+      throw twinpick::InputError("--critic-threshold", "critic_threshold", "must be in [0, 1]");
+  }
   if (preplace_refine && record)
     throw twinpick::InputError("--preplace-refine", "record", "cannot be combined with --record (no video of a split execution)");
   if (!catalog.empty() && twin::LoadObjectsArgument(catalog).eval.empty())
@@ -206,6 +215,7 @@ nlohmann::json EvaluationConfig::GroupIdentity() const {
   // Only when set, so checkpoints of the shipped objects keep their identity.
   if (!catalog.empty()) j["catalog"] = catalog;
   if (ff_threshold >= 0.0) j["ff_threshold"] = ff_threshold;
+  if (critic_threshold >= 0.0) j["critic_threshold"] = critic_threshold;
   if (validate_trials > 0)
     j["validate"] = {{"trials", validate_trials}, {"min_success", validate_min_success}, {"max_plans", validate_max_plans}};
   return j;
@@ -238,6 +248,7 @@ std::string EvaluationConfig::Label() const {
   if (no_pose_critic) s += ", no pose critic";
   if (no_bin_conditioning) s += ", no bin conditioning";
   if (ff_threshold >= 0.0) s += ", FF threshold " + ThresholdText(ff_threshold);
+  if (critic_threshold >= 0.0) s += ", critic threshold " + ThresholdText(critic_threshold);
   if (!weights.empty()) s += ", weights " + fs::path(weights).filename().string();
   if (preplace_refine) s += ", pre-place refinement";
   if (validate_trials > 0) s += ", validated before execution (" + std::to_string(validate_trials) + " runs)";
@@ -268,6 +279,7 @@ std::string EvaluationConfig::Command() const {
   if (!pose_error.empty() && pose_error != "default") c << " --pose-error " << pose_error;
   if (!catalog.empty()) c << " --objects " << catalog;
   if (ff_threshold >= 0.0) c << " --ff-threshold " << ff_threshold;
+  if (critic_threshold >= 0.0) c << " --critic-threshold " << critic_threshold;
   if (validate_trials > 0)
     c << " --validate-trials " << validate_trials << " --validate-min-success " << validate_min_success << " --max-validations "
       << validate_max_plans;
@@ -295,6 +307,7 @@ EvaluationConfig ConfigFromJson(const nlohmann::json& j, const std::string& sour
     c.pose_error = j.value("pose_error", std::string());
     c.catalog = j.value("catalog", std::string());
     c.ff_threshold = j.value("ff_threshold", -1.0);
+    c.critic_threshold = j.value("critic_threshold", -1.0);
     if (j.contains("validate")) {
       c.validate_trials = j.at("validate").at("trials").get<int>();
       c.validate_min_success = j.at("validate").at("min_success").get<double>();

@@ -102,7 +102,8 @@ Verdict JudgeOutcome(const mjModel& m, const mjData& d, const CellIndex& idx, co
   }
   if (p_WO.z() < -0.05) v.dropped = true;
 
-  // Robot contacts with the table, rack, obstacles, other objects, itself.
+  // Robot contacts with the table, rack, obstacles, other objects, itself (the first named in the reason).
+  std::string first_contact;
   for (const auto& c : execution.contacts) {
     if (!c.begin) continue;
     const int ba = mj_name2id(&m, mjOBJ_BODY, c.body_a.c_str());
@@ -117,6 +118,7 @@ Verdict JudgeOutcome(const mjModel& m, const mjData& d, const CellIndex& idx, co
     std::ostringstream f;
     f << "t=" << c.t_s << " s: " << (ra ? c.body_a : c.body_b) << " touched " << what << " ("
       << (ra ? c.body_b : c.body_a) << ")";
+    if (first_contact.empty()) first_contact = f.str();
     v.findings.push_back(f.str());
   }
   v.joint_limit_violations = execution.joint_limit_violations;
@@ -156,7 +158,8 @@ Verdict JudgeOutcome(const mjModel& m, const mjData& d, const CellIndex& idx, co
   if (v.tilt_deg > options.max_tilt_deg) failures.push_back(fmt("object tipped: tilt", v.tilt_deg, "deg", options.max_tilt_deg));
   if (v.place_error_m > options.max_place_error_m) failures.push_back(fmt("object off target: horizontal error", v.place_error_m, "m", options.max_place_error_m));
   if (v.touching_gripper) failures.push_back("object still touches the gripper after release");
-  if (v.arm_contacts > 0) failures.push_back(std::to_string(v.arm_contacts) + " forbidden robot contact(s)");
+  if (v.arm_contacts > 0)
+    failures.push_back(std::to_string(v.arm_contacts) + " forbidden robot contact(s), the first at " + first_contact);
   if (v.joint_limit_violations > 0) failures.push_back(std::to_string(v.joint_limit_violations) + " joint limit violation(s)");
   if (v.contact_buffer_overflows > 0) failures.push_back("MuJoCo contact buffer overflow (raise <size nconmax>)");
   if (v.constraint_buffer_overflows > 0) failures.push_back("MuJoCo constraint buffer overflow (raise <size njmax>)");

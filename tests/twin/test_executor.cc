@@ -75,9 +75,15 @@ TEST(Executor, HandDrivenIntoTheTableIsReportedAsArmContact) {
   const Verdict v = JudgeOutcome(*m, *d, idx, task, r);
   EXPECT_FALSE(v.success);
   EXPECT_GT(v.arm_contacts, 0);
-  bool table_named = false;
-  for (const auto& f : v.findings) table_named |= f.find("touched table") != std::string::npos;
+  bool table_named = false, first_in_failure = false;
+  for (const auto& f : v.findings) {
+    table_named |= f.find("touched table") != std::string::npos;
+    // The failure line names the first contact itself, not only the count.
+    first_in_failure |= f.find("forbidden robot contact(s), the first at t=") != std::string::npos &&
+                        f.find("touched table") != std::string::npos;
+  }
   EXPECT_TRUE(table_named) << v.reason;
+  EXPECT_TRUE(first_in_failure) << v.reason;
 }
 
 // A minimum-jerk move of joints 1, 2, 4 and 6 from ready, sampled at the planners' 20 ms knots.

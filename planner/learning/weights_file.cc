@@ -108,11 +108,30 @@ void SaveNetworksWithDefectImpl(const GraspNetworks& nets, const std::string& pa
 }
 }  // namespace internal
 
-namespace {
-// Every tensor of the archive into model (shapes checked); the pose critic is optional.
-void ReadTensorsInto(torch::serialize::InputArchive& archive, const std::string& path, GraspModel& model,
-                     ModelInfo* info_out) {
-  ModelInfo& info = *info_out;
+namespace internal {
+std::unique_ptr<GraspNetworks> LoadNetworksImpl(const std::string& path) {
+  // The file, the archive, the version, the card fields, then every tensor with its shape.
+  if (!std::ifstream(path, std::ios::binary).good())
+    throw twinpick::InputError(path, "", "weights file not found or unreadable (write one with `twinpick train`)");
+  torch::serialize::InputArchive archive;
+  try {
+    archive.load_from(path);
+  } catch (const c10::Error& e) {
+    throw twinpick::InputError(path, "", "not a twinpick weights file (LibTorch archive expected)");
+  }
+  const std::int64_t version = ReadScalar<std::int64_t>(archive, path, "format_version");
+  if (version != kModelFormatVersion)
+    throw twinpick::InputError(path, "format_version", "is " + std::to_string(version) + ", this build reads version " +
+                                                       std::to_string(kModelFormatVersion));
+  ModelInfo info;
+  info.format_version = static_cast<int>(version);
+  info.joint_training = ReadScalar<bool>(archive, path, "info.joint_training");
+  info.bin_conditioning = ReadScalar<bool>(archive, path, "info.bin_conditioning");
+  info.epochs = static_cast<int>(ReadScalar<std::int64_t>(archive, path, "info.epochs"));
+  info.training_samples = ReadScalar<std::int64_t>(archive, path, "info.training_samples");
+  info.dataset = ReadScalar<std::string>(archive, path, "info.dataset");
+  internal::SetDefaultTorchThreadsOnce();
+  GraspModel model = internal::MakeModel(0);
   torch::NoGradGuard no_grad;
   // The pose critic (issue 12) is optional: files written before it hold none of its tensors.
   int critic_found = 0, critic_missing = 0;
@@ -144,38 +163,11 @@ void ReadTensorsInto(torch::serialize::InputArchive& archive, const std::string&
     // A critic written but never trained (diffusion-only ablation) is not used.
     if (archive.try_read("info.pose_critic", trained) && trained.isBool()) info.pose_critic = trained.toBool();
   }
-}
-}  // namespace
-
-namespace internal {
-std::unique_ptr<GraspNetworks> LoadNetworksImpl(const std::string& path) {
-  // The file, the archive, the version, the card fields, then every tensor with its shape.
-  if (!std::ifstream(path, std::ios::binary).good())
-    throw twinpick::InputError(path, "", "weights file not found or unreadable (write one with `twinpick train`)");
-  torch::serialize::InputArchive archive;
-  try {
-    archive.load_from(path);
-  } catch (const c10::Error& e) {
-    throw twinpick::InputError(path, "", "not a twinpick weights file (LibTorch archive expected)");
-  }
-  const std::int64_t version = ReadScalar<std::int64_t>(archive, path, "format_version");
-  if (version != kModelFormatVersion)
-    throw twinpick::InputError(path, "format_version", "is " + std::to_string(version) + ", this build reads version " +
-                                                       std::to_string(kModelFormatVersion));
-  ModelInfo info;
-  info.format_version = static_cast<int>(version);
-  info.joint_training = ReadScalar<bool>(archive, path, "info.joint_training");
-  info.bin_conditioning = ReadScalar<bool>(archive, path, "info.bin_conditioning");
-  info.epochs = static_cast<int>(ReadScalar<std::int64_t>(archive, path, "info.epochs"));
-  info.training_samples = ReadScalar<std::int64_t>(archive, path, "info.training_samples");
-  info.dataset = ReadScalar<std::string>(archive, path, "info.dataset");
-  internal::SetDefaultTorchThreadsOnce();
-  GraspModel model = internal::MakeModel(0);
-  ReadTensorsInto(archive, path, model, &info);
   return std::make_unique<internal::TorchGraspNetworks>(std::move(model), info);
 }
 
 void LoadWeightsIntoImpl(const std::string& path, GraspModel& model) {
+  // The file read and checked as Load does, then its tensors copied in order (same architecture).
   std::unique_ptr<GraspNetworks> nets = LoadNetworksImpl(path);
   const auto& loaded = dynamic_cast<const TorchGraspNetworks&>(*nets);
   torch::NoGradGuard no_grad;
@@ -184,6 +176,5 @@ void LoadWeightsIntoImpl(const std::string& path, GraspModel& model) {
   for (size_t i = 0; i < to.size(); ++i) to[i].second.copy_(from.at(i).second);
 }
 }  // namespace internal
-
 
 }  // namespace twinpick::planner::learning

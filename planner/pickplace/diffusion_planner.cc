@@ -149,8 +149,11 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
     // Selection before the polish (which holds the pick TCP where the reverse process left it):
     // the validness mask at the pick TCP voxel, the pose critic, the GRS sort.
     t0 = Clock::now();
-    std::vector<PlanCandidate> passed_voxel_mask;  // inside the cube, voxel validness
-    std::vector<int> problem_of;                   // the candidate's problem
+    struct Survivor {
+      PlanCandidate candidate;
+      int problem = -1;  // index into problems
+    };
+    std::vector<Survivor> survivors;  // inside the cube, voxel validness
     for (size_t i = 0; i < problems.size(); ++i) {
       PlanCandidate c;
       c.X_WH_pick = problems[i].HandPose(0);
@@ -160,37 +163,23 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
       c.grs_bin = bin;
       c.place_index = places[i % places.size()].index;
       if (o.ablations.validness_mask && (!s.inside || s.validness < o.validness_threshold)) continue;
-      passed_voxel_mask.push_back(c);
-      problem_of.push_back(static_cast<int>(i));
+      survivors.push_back({c, static_cast<int>(i)});
     }
     // The pose critic on the whole pick pose (weights that hold one), in one batch.
-    std::vector<PlanCandidate> survivors;
-    std::vector<int> survivor_problem;
-    if (use_critic && !passed_voxel_mask.empty()) {
+    if (use_critic && !survivors.empty()) {
       std::vector<Eigen::Isometry3d> X;
-      for (const PlanCandidate& c : passed_voxel_mask) X.push_back(c.X_WH_pick);
+      for (const Survivor& v : survivors) X.push_back(v.candidate.X_WH_pick);
       const std::vector<float> p = request.networks->PoseValidness(*volumes, X);
-      for (size_t i = 0; i < passed_voxel_mask.size(); ++i) {
-        passed_voxel_mask[i].pose_validness = p[i];
-        if (p[i] < o.critic_threshold) continue;
-        survivors.push_back(passed_voxel_mask[i]);
-        survivor_problem.push_back(problem_of[i]);
+      std::vector<Survivor> passed;
+      for (size_t i = 0; i < survivors.size(); ++i) {
+        survivors[i].candidate.pose_validness = p[i];
+        if (p[i] >= o.critic_threshold) passed.push_back(survivors[i]);
       }
-    } else {
-      survivors = std::move(passed_voxel_mask);
-      survivor_problem = problem_of;
+      survivors = std::move(passed);
     }
-    if (o.ablations.grs_sorting) {
-      std::vector<int> order(survivors.size());
-      for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
-      std::stable_sort(order.begin(), order.end(),
-                       [&](int a, int b) { return survivors[a].grs_N > survivors[b].grs_N; });
-      std::vector<PlanCandidate> sorted;
-      std::vector<int> sorted_problem;
-      for (const int i : order) sorted.push_back(survivors[i]), sorted_problem.push_back(survivor_problem[i]);
-      survivors = std::move(sorted);
-      survivor_problem = std::move(sorted_problem);
-    }
+    if (o.ablations.grs_sorting)
+      std::stable_sort(survivors.begin(), survivors.end(),
+                       [](const Survivor& a, const Survivor& b) { return a.candidate.grs_N > b.candidate.grs_N; });
     result.timings_s["selection"] += Since(t0);
     // Polish a candidate when its turn comes (the couplings and the place converge with the pick
     // held); one that does not converge or misses the place spec makes way for the next.
@@ -201,24 +190,24 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
       problems[i].Polish(o.polish_iterations);
       world.collision->SetIgnored(world.target_shape, GraspIgnoredLinks(), false);
       polished[i] = 1;
-      result.timings_s["polish"] += Since(t_polish);
+      const double polish_s = Since(t_polish);
+      result.timings_s["polish"] += polish_s;
+      return polish_s;
     };
     // Dense motion for the converged survivors in order; the first that passes wins.
     t0 = Clock::now();
     double polish_in_motion_s = 0.0;
-    std::vector<PlanCandidate> tried;  // converged survivors, in order
+    int converged_tried = 0;  // converged survivors reached so far
     for (size_t i = 0; i < survivors.size(); ++i) {
       if (outcome.motion_attempts >= o.max_motion_attempts) break;
-      const int problem = survivor_problem[i];
-      const double polish_before_s = result.timings_s["polish"];
-      polish(problem);
-      polish_in_motion_s += result.timings_s["polish"] - polish_before_s;
-      PlanCandidate& c = survivors[i];
+      const int problem = survivors[i].problem;
+      polish_in_motion_s += polish(problem);
+      PlanCandidate& c = survivors[i].candidate;
       c.configs = problems[problem].Configurations();
       c.X_WH_pick = problems[problem].HandPose(0);
       if (!c.configs.ok || !PlaceMeetsSpec(places[problem % places.size()], c.configs.X_WO_place, world.upright_axis_O))
         continue;
-      tried.push_back(c);
+      ++converged_tried;
       ++outcome.motion_attempts;
       ++result.pick_trajectory_solves;
       ++result.place_trajectory_solves;
@@ -242,9 +231,9 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
       result.ok = true;
       result.plan = motion.trajectory;
       result.chosen = c;
-      for (size_t j = i + 1; j < survivors.size(); ++j) result.alternatives.push_back(survivors[j]);
+      for (size_t j = i + 1; j < survivors.size(); ++j) result.alternatives.push_back(survivors[j].candidate);
       result.grs_bin_used = bin;
-      result.message = "candidate " + std::to_string(tried.size()) + " of " + std::to_string(survivors.size()) +
+      result.message = "candidate " + std::to_string(converged_tried) + " of " + std::to_string(survivors.size()) +
                        " survivors (bin " + std::to_string(bin) + "), GRS " + std::to_string(c.grs_N) +
                        " N, validness " + std::to_string(c.validness);
       break;

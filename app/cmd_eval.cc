@@ -43,6 +43,8 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
   cmd->add_flag("--no-pose-critic", config->no_pose_critic,
                 "ablation (diffusion): do not apply the weights' pose critic (docs/networks.md)");
   cmd->add_flag("--no-bin-conditioning", config->no_bin_conditioning, "ablation (diffusion): no GRS-bin conditioning");
+  cmd->add_flag("--no-hand-region-order", config->no_hand_region_order,
+                "ablation (diffusion): survivors not ordered by the hand-region check (docs/pickplace.md)");
   cmd->add_option("--weights", config->weights, "network weights file (diffusion / baseline), e.g. the detector-free model");
   cmd->add_flag("--preplace-refine", config->preplace_refine,
                 "re-estimate the object's pose in the hand at the rack camera and re-solve the place");

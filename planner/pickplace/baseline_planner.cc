@@ -79,20 +79,6 @@ SegmentSolve SolveSegments(const PlanningWorld& w, const Eigen::Isometry3d& X_WH
 
 }  // namespace
 
-int HandRegionPoints(const Eigen::Isometry3d& X_WH, double width_m, const grasp::GripperGeometry& gripper,
-                     const std::vector<Eigen::Vector3d>& cloud_W_m) {
-  const Eigen::Isometry3d X_HW = X_WH.inverse();
-  const double half_y = 0.5 * std::min(std::max(width_m, gripper.min_width_m), gripper.max_width_m);
-  int count = 0;
-  for (const Eigen::Vector3d& p_W : cloud_W_m) {
-    const Eigen::Vector3d p = X_HW * p_W;
-    if (std::abs(p.x()) <= 0.5 * gripper.pad_width_m && std::abs(p.y()) <= half_y &&
-        p.z() >= -gripper.finger_depth_m && p.z() <= 0.5 * gripper.pad_length_m)
-      ++count;
-  }
-  return count;
-}
-
 std::vector<Eigen::Isometry3d> BaselinePlacePoses(const PlaceTarget& target, const Eigen::Isometry3d& X_WO_pick,
                                                   const Eigen::Vector3d& upright_axis_O,
                                                   const Eigen::Vector3d& p_place_target_W_m, int yaws) {

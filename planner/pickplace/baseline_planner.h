@@ -10,15 +10,10 @@
 #include <Eigen/Geometry>
 
 #include "planner/grasp/antipodal_sampler.h"
+#include "planner/pickplace/hand_region.h"
 #include "planner/pickplace/pick_place_planner.h"
 
 namespace twinpick::planner::pickplace {
-
-// Target cloud points inside the closing region of a hand at X_WH opened to width_m: between
-// the fingers (|y_H| <= width/2), from the palm to the fingertips (-finger_depth <= z_H <=
-// pad_length/2; z_H is the approach axis) and within the pad width (|x_H| <= pad_width/2).
-int HandRegionPoints(const Eigen::Isometry3d& X_WH, double width_m, const grasp::GripperGeometry& gripper,
-                     const std::vector<Eigen::Vector3d>& cloud_W_m);
 
 // The place object poses the baseline tries, in order: any-yaw: `yaws` yaws about the vertical
 // (the upright pose first); region: the centre, then the four corners of the region (same yaw);

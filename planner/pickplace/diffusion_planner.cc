@@ -10,6 +10,7 @@
 #include "planner/grasp/grasp_dataset.h"
 #include "planner/parallel/parallel_for.h"
 #include "planner/pickplace/denoising_step.h"
+#include "planner/pickplace/hand_region.h"
 #include "planner/pickplace/initial_configurations.h"
 #include "planner/pickplace/place_targets.h"
 #include "planner/pickplace/planning_world.h"
@@ -180,6 +181,20 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
     if (o.ablations.grs_sorting)
       std::stable_sort(survivors.begin(), survivors.end(),
                        [](const Survivor& a, const Survivor& b) { return a.candidate.grs_N > b.candidate.grs_N; });
+    // The hand-region check on the observed target cloud: survivors whose open hand has the
+    // target between its pads and does not run into it on the approach go first, those of them
+    // whose pads meet an outline square enough to the closing axis before the others (GRS order
+    // within each rank).
+    const double approach_back_m = diffik::PickPlaceSpec{}.approach_back_m;  // the specs above keep it
+    HandRegionLimits limits = o.hand_region;
+    limits.min_region_points = o.hand_region_min_points;
+    for (Survivor& v : survivors)
+      v.candidate.hand_region =
+          CheckHandRegion(v.candidate.X_WH_pick, o.gripper, approach_back_m, perception.target_cloud_W_m, limits);
+    if (o.ablations.hand_region_order)
+      std::stable_sort(survivors.begin(), survivors.end(), [](const Survivor& a, const Survivor& b) {
+        return a.candidate.hand_region.Rank() > b.candidate.hand_region.Rank();
+      });
     result.timings_s["selection"] += Since(t0);
     // Polish a candidate when its turn comes (the couplings and the place converge with the pick
     // held); one that does not converge or misses the place spec makes way for the next.
@@ -235,7 +250,11 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
       result.grs_bin_used = bin;
       result.message = "candidate " + std::to_string(converged_tried) + " of " + std::to_string(survivors.size()) +
                        " survivors (bin " + std::to_string(bin) + "), GRS " + std::to_string(c.grs_N) +
-                       " N, validness " + std::to_string(c.validness);
+                       " N, validness " + std::to_string(c.validness) + ", hand region " +
+                       std::to_string(c.hand_region.region_points) + " / sweep " +
+                       std::to_string(c.hand_region.sweep_points) + " points, outline " +
+                       std::to_string(static_cast<int>(std::lround(c.hand_region.outline_angle_rad * 180.0 / M_PI))) +
+                       " deg" + (c.hand_region.passed ? "" : " (check failed)");
       break;
     }
     const double motion_s = Since(t0) - polish_in_motion_s;

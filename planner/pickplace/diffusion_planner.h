@@ -2,7 +2,9 @@
 // The paper's planner (FACTS §1): constrained denoising of a batch of candidates, each a coupled
 // six-configuration QP stepped once per denoising step with the network's twist driving the pick
 // (denoising_step.h); then the validness mask at the pick TCP voxel, the pose critic, GRS
-// sorting; the survivors in that order are polished (the couplings and the place converge with
+// sorting, and the hand-region order on the observed target cloud (hand_region.h: the target
+// between the open pads, not in the fingers' way, an outline square to the closing axis first);
+// the survivors in that order are polished (the couplings and the place converge with
 // the pick TCP held) one at a time, and the first converged one whose dense motion
 // (motion::BuildPickPlaceMotion) passes wins. GRS bins: the highest first, the lower ones only
 // when no candidate of the higher bin yields a plan.

@@ -47,6 +47,12 @@ void PlannerOptions::Validate() const {
   if (baseline_max_grasps < 1 || baseline_max_grasps > 1000)
     throw twinpick::InputError(kOptions, "baseline_max_grasps", "must be in [1, 1000]");
   if (hand_region_min_points < 0) throw twinpick::InputError(kOptions, "hand_region_min_points", "must be >= 0");
+  if (hand_region.min_sweep_points < 1)
+    throw twinpick::InputError(kOptions, "hand_region.min_sweep_points", "must be >= 1");
+  if (!(hand_region.sweep_inset_m >= 0.0 && hand_region.sweep_inset_m <= 0.01))
+    throw twinpick::InputError(kOptions, "hand_region.sweep_inset_m", "must be in [0, 0.01] m");
+  if (!(hand_region.max_outline_angle_rad > 0.0 && hand_region.max_outline_angle_rad <= 1.5707963267948966))
+    throw twinpick::InputError(kOptions, "hand_region.max_outline_angle_rad", "must be in (0, pi/2] rad");
   if (place_yaws < 1 || place_yaws > 360) throw twinpick::InputError(kOptions, "place_yaws", "must be in [1, 360]");
   if (!depth_world.IsValid(&why)) throw twinpick::InputError(kOptions, "depth_world", why);
   if (!(pick_region_margin_m >= 0.0 && pick_region_margin_m <= 0.3))

@@ -18,6 +18,7 @@
 #include <Eigen/Geometry>
 #include "planner/diffik/diffik.h"
 #include "planner/grasp/antipodal_sampler.h"
+#include "planner/pickplace/hand_region.h"
 #include "planner/learning/grasp_networks.h"
 #include "planner/motion/pick_place_motion.h"
 #include "planner/perception/depth_holes.h"
@@ -55,6 +56,7 @@ struct PlannerAblations {
   bool validness_mask = true;    // false: no candidate is dropped by the validness volume
   bool pose_critic = true;       // false: the pose critic (weights that hold one) is not applied
   bool bin_conditioning = true;  // false: one pass with grs_bin = -1 (no bin)
+  bool hand_region_order = true; // diffusion; false: survivors are not ordered by the hand-region check
 };
 
 struct PlannerOptions {
@@ -72,6 +74,11 @@ struct PlannerOptions {
   double critic_threshold = 0.5;     // pose critic probability of the pick pose needed to survive
   bool stochastic = true;            // add the process noise (DenoisingTwists with a generator)
   int max_motion_attempts = 8;       // survivors tried with the dense motion per bin
+  // The hand-region check (planner/pickplace/hand_region.h): survivors whose open hand has
+  // hand_region_min_points (below) target points between its pads and fewer than
+  // min_sweep_points in its fingers' approach sweep and palm are tried first, and among them
+  // those whose contact outline is within max_outline_angle_rad of square to the closing axis.
+  HandRegionLimits hand_region;
   // Threads for the candidates (denoising, polish): 0 = the machine's cores. The plan is the same
   // whatever the count (each candidate has its own noise generator, seeded from `seed`).
   int threads = 0;
@@ -80,7 +87,7 @@ struct PlannerOptions {
   // docs/results.md "The baseline's detector threshold").
   double ff_quality_threshold = 0.7;
   int baseline_max_grasps = 64;
-  int hand_region_min_points = 3;    // target cloud points in the closing region needed ("intersects")
+  int hand_region_min_points = 3;    // target cloud points in the closing region needed ("intersects"; both planners)
   int place_yaws = 12;
   // perception (issue 10): the collision world from the depth frames
   perception::DepthWorldOptions depth_world;   // region: set from the cell's pick square
@@ -136,6 +143,7 @@ struct PlanCandidate {
   double pose_validness = -1.0;  // the pose critic's probability of the pick pose (-1: no critic)
   double grs_N = 0.0;        // at the pick TCP voxel
   int grs_bin = -1;          // bin the candidate was denoised with (-1: none)
+  HandRegionCheck hand_region;  // diffusion: the hand-region check of the pick pose
   int place_index = 0;       // kDiscretePoses: which pose
 };
 

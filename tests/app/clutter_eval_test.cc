@@ -252,6 +252,7 @@ TEST(EvaluationConfig, ShardsAndFlagsAreChecked) {
       {[](workflows::EvaluationConfig& x) { x.no_grs_sort = true; }, "--no-grs-sort"},  // diffusion only
       {[](workflows::EvaluationConfig& x) { x.no_valid_mask = true; }, "--no-valid-mask"},
       {[](workflows::EvaluationConfig& x) { x.no_bin_conditioning = true; }, "--no-bin-conditioning"},
+      {[](workflows::EvaluationConfig& x) { x.no_hand_region_order = true; }, "--no-hand-region-order"},
       {[](workflows::EvaluationConfig& x) { x.weights = "/nonexistent.pt"; }, "--weights"},
       {[](workflows::EvaluationConfig& x) { x.catalog = "/nonexistent_catalog.json"; }, "--objects"},
       {[](workflows::EvaluationConfig& x) { x.ff_threshold = 0.7; }, "--ff-threshold"},  // baseline only
@@ -282,6 +283,15 @@ TEST(EvaluationConfig, ShardsAndFlagsAreChecked) {
   EXPECT_NE(d.Label().find("critic threshold 0.85"), std::string::npos) << d.Label();
   EXPECT_EQ(workflows::ConfigFromJson(d.GroupIdentity(), "test").critic_threshold, 0.85);
   EXPECT_FALSE(c.GroupIdentity().contains("critic_threshold"));
+  // The hand-region ablation likewise (and absent from the identity when off).
+  workflows::EvaluationConfig h = c;
+  h.planner = "diffusion";
+  h.no_hand_region_order = true;
+  EXPECT_NO_THROW(h.Validate());
+  EXPECT_NE(h.Command().find("--no-hand-region-order"), std::string::npos) << h.Command();
+  EXPECT_NE(h.Label().find("no hand-region order"), std::string::npos) << h.Label();
+  EXPECT_TRUE(workflows::ConfigFromJson(h.GroupIdentity(), "test").no_hand_region_order);
+  EXPECT_FALSE(c.GroupIdentity().contains("no_hand_region_order"));
   // A baseline threshold is part of the command, the identity and the label, and survives the JSON.
   workflows::EvaluationConfig b = c;
   b.planner = "baseline";

@@ -90,16 +90,6 @@ TEST_F(BaselinePlannerTest, GraspAwayFromTheTargetFailsTheHandRegionTest) {
   EXPECT_EQ(r.pick_trajectory_solves, 0);
 }
 
-TEST(HandRegion, CountsOnlyPointsBetweenThePads) {
-  const grasp::GripperGeometry gripper;
-  const Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();
-  // Centre, y = 3 cm, y = 5 cm, x = 2 cm, past the fingertips, toward the palm, behind the palm.
-  const std::vector<Eigen::Vector3d> cloud = {{0, 0, 0},     {0, 0.03, 0},   {0, 0.05, 0},  {0.02, 0, 0},
-                                              {0, 0, 0.02},  {0, 0, -0.04},  {0, 0, -0.05}};
-  EXPECT_EQ(HandRegionPoints(X_WH, 0.07, gripper, cloud), 3);  // centre, y = 3 cm (inside +-3.5 cm), z = -4 cm
-  EXPECT_EQ(HandRegionPoints(X_WH, 0.04, gripper, cloud), 2);
-}
-
 TEST(BaselinePlacePoses, TwelveYawsForAnyYawOnePoseForSingle) {
   PlaceTarget t;
   const Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();

@@ -74,6 +74,10 @@ TEST_F(DiffusionPlannerTest, TwistFieldReachesTheKnownGraspAndPlansAnyYaw) {
   EXPECT_LT((r.chosen.X_WH_pick.translation() - grasp_->X_WH.translation()).norm(), 0.005);
   EXPECT_GT(r.chosen.validness, 0.5);
   EXPECT_NEAR(r.chosen.grs_N, 25.0, 1e-6);
+  // The known grasp holds the observed target between its pads and out of its fingers' way.
+  EXPECT_TRUE(r.chosen.hand_region.passed) << r.message;
+  EXPECT_GE(r.chosen.hand_region.region_points, 3);
+  EXPECT_NE(r.message.find("hand region"), std::string::npos) << r.message;
   // Upright at the place target; the couplings hold.
   const Eigen::Isometry3d ref = UprightReference();
   EXPECT_LT((r.chosen.configs.X_WO_place.translation() - ref.translation()).norm(), 2e-3);

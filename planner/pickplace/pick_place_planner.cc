@@ -65,6 +65,30 @@ void PlannerOptions::Validate() const {
     throw twinpick::InputError(kOptions, "carried_margin_m", "must be in [0, 0.05] m");
 }
 
+RequestTargetProblem SeenTargetProblem(const PickPlaceRequest& r) {
+  // The target seen in frames[0] (enough pixels with its label and a depth).
+  int seen = 0;
+  const perception::DepthImage& first = r.frames[0];
+  for (size_t i = 0; i < first.mask.size(); ++i)
+    if (first.mask[i] == r.target_label && first.depth_m[i] > 0.0f) ++seen;
+  if (seen < kMinTargetPixels)
+    return {"frames[0].mask", "only " + std::to_string(seen) + " pixel(s) with the target's label " +
+                                  std::to_string(r.target_label) + " and a depth; at least " +
+                                  std::to_string(kMinTargetPixels) + " are needed"};
+  // The pose estimate inside the pick square grown by the region margin.
+  const Eigen::Vector3d p = r.target.X_WO.translation();
+  const double half = 0.5 * r.cell->pick_area_side_m + r.options.pick_region_margin_m;
+  const Eigen::Vector2d c = r.cell->pick_area_centre_W_m;
+  if (std::abs(p.x() - c.x()) > half || std::abs(p.y() - c.y()) > half || p.z() < r.cell->table_top_z_m - 0.05 ||
+      p.z() > r.cell->table_top_z_m + 0.40)
+    return {"target.X_WO", "position (" + std::to_string(p.x()) + ", " + std::to_string(p.y()) + ", " +
+                               std::to_string(p.z()) + ") m is outside the pick region: x in [" +
+                               std::to_string(c.x() - half) + ", " + std::to_string(c.x() + half) + "], y in [" +
+                               std::to_string(c.y() - half) + ", " + std::to_string(c.y() + half) +
+                               "], z within [-0.05, 0.40] m of the table"};
+  return {};
+}
+
 void ValidateRequest(const PickPlaceRequest& r, bool needs_networks) {
   const char* kRequest = "pick-place request";
   if (!r.cell || !r.cell->model || !r.cell->data) throw twinpick::InputError(kRequest, "cell", "must be set (the static cell)");
@@ -81,33 +105,14 @@ void ValidateRequest(const PickPlaceRequest& r, bool needs_networks) {
     if (r.frames[f].mask.empty()) throw twinpick::InputError(kRequest, field + ".mask", "every frame needs the target's mask");
   }
   if (r.target_label == 0) throw twinpick::InputError(kRequest, "target_label", "must be in [1, 65535] (0 is the background)");
-  int seen = 0;
-  const perception::DepthImage& first = r.frames[0];
-  for (size_t i = 0; i < first.mask.size(); ++i)
-    if (first.mask[i] == r.target_label && first.depth_m[i] > 0.0f) ++seen;
-  if (seen < kMinTargetPixels)
-    throw twinpick::InputError(kRequest, "frames[0].mask",
-                           "only " + std::to_string(seen) + " pixel(s) with the target's label " +
-                               std::to_string(r.target_label) + " and a depth; at least " +
-                               std::to_string(kMinTargetPixels) + " are needed");
-  // The pose estimate: rigid, finite, inside the pick square grown by the region margin.
   const Eigen::Matrix3d R = r.target.X_WO.linear();
   if (!r.target.X_WO.matrix().allFinite() || (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-6)
     throw twinpick::InputError(kRequest, "target.X_WO", "must be a finite rigid transform");
   if (!r.q_capture_rad.allFinite()) throw twinpick::InputError(kRequest, "q_capture_rad", "must be finite");
   if (!r.target.upright_axis_O.allFinite() || r.target.upright_axis_O.norm() < 1e-9)
     throw twinpick::InputError(kRequest, "target.upright_axis_O", "must be a finite non-zero vector");
-  const Eigen::Vector3d p = r.target.X_WO.translation();
-  const double half = 0.5 * r.cell->pick_area_side_m + r.options.pick_region_margin_m;
-  const Eigen::Vector2d c = r.cell->pick_area_centre_W_m;
-  if (std::abs(p.x() - c.x()) > half || std::abs(p.y() - c.y()) > half || p.z() < r.cell->table_top_z_m - 0.05 ||
-      p.z() > r.cell->table_top_z_m + 0.40)
-    throw twinpick::InputError(kRequest, "target.X_WO",
-                           "position (" + std::to_string(p.x()) + ", " + std::to_string(p.y()) + ", " +
-                               std::to_string(p.z()) + ") m is outside the pick region: x in [" +
-                               std::to_string(c.x() - half) + ", " + std::to_string(c.x() + half) + "], y in [" +
-                               std::to_string(c.y() - half) + ", " + std::to_string(c.y() + half) +
-                               "], z within [-0.05, 0.40] m of the table");
+  const RequestTargetProblem problem = SeenTargetProblem(r);
+  if (!problem.field.empty()) throw twinpick::InputError(kRequest, problem.field, problem.message);
   r.options.Validate();
 }
 

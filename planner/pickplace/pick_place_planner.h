@@ -183,6 +183,17 @@ std::unique_ptr<PickPlacePlanner> MakePickPlacePlanner(const std::string& name);
 // twinpick::InputError naming the field.
 void ValidateRequest(const PickPlaceRequest& request, bool needs_networks);
 
+// What the request's sensors say about the target that no plan can be made from: too few
+// pixels of it in frames[0], or a pose estimate outside the pick square grown by
+// options.pick_region_margin_m (field and message as ValidateRequest throws them; an empty field:
+// none). Needs frames[0] and the cell. The evaluation asks before planning: there such a target
+// is a trial without a plan, not bad input.
+struct RequestTargetProblem {
+  std::string field;
+  std::string message;
+};
+RequestTargetProblem SeenTargetProblem(const PickPlaceRequest& request);
+
 // RequestPerception re-centres the TSDF cube on the observed target when the pose estimate's
 // origin lies farther than this from the centre of the target's observed top band (issue 12).
 inline constexpr double kVolumeRecentre_m = 0.02;

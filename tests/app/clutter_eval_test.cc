@@ -181,6 +181,22 @@ TEST(ClutterProtocol, PlannerFailuresMapToTheEvaluationClasses) {
   EXPECT_EQ(workflows::VerdictClass(v), "tipped");
 }
 
+TEST(ClutterProtocol, ATargetEstimatedOutsideThePickRegionIsATrialWithoutAPlan) {
+  // An object left 5 mm beyond the pick square grown by the planner's 10 cm margin: the sensors
+  // (exact here) place it there, the planner would refuse the request; the trial gets no plan and
+  // the evaluation goes on.
+  twin::Scene scene = TwoObjectScene(11);
+  const planner::pickplace::PlannerOptions defaults;
+  twin::SceneObject& target = scene.objects.at(static_cast<size_t>(scene.target_object));
+  target.p_WO_m.x() = scene.pick_area_centre_W_m.x() + 0.15 + defaults.pick_region_margin_m + 0.005;
+  const workflows::ScenePlan p = workflows::PlanScene("diffusion", scene, workflows::PlanSceneOptions{});
+  EXPECT_FALSE(p.ok);
+  EXPECT_EQ(p.failure, "no candidate");
+  EXPECT_NE(p.message.find("outside the pick region"), std::string::npos) << p.message;
+  EXPECT_NE(p.message.find("target.X_WO"), std::string::npos) << p.message;
+  EXPECT_TRUE(p.plan.planned.empty());
+}
+
 workflows::TrialRecord Trial(int scene, int objects, const std::string& outcome, double plan_s, int pick = 0) {
   workflows::TrialRecord t;
   t.scene_index = scene;

@@ -119,6 +119,12 @@ TEST_F(PlannerContractTest, BadRequestsThrowInputError) {
   req = Request();
   req.target.X_WO.translation() += Eigen::Vector3d(1.0, 0.0, 0.0);  // outside the pick region
   expect_field(req, "target.X_WO");
+  // The same two target problems are told without throwing (the evaluation's trial without a plan).
+  EXPECT_EQ(SeenTargetProblem(req).field, "target.X_WO");
+  EXPECT_NE(SeenTargetProblem(req).message.find("outside the pick region"), std::string::npos);
+  std::fill(req.frames[0].mask.begin(), req.frames[0].mask.end(), 0);
+  EXPECT_EQ(SeenTargetProblem(req).field, "frames[0].mask");
+  EXPECT_TRUE(SeenTargetProblem(Request()).field.empty()) << SeenTargetProblem(Request()).message;
   req = Request();
   req.options.batch = 0;
   EXPECT_THROW(MakePickPlacePlanner("diffusion")->Plan(req), twinpick::InputError);

@@ -219,6 +219,18 @@ ScenePlan PlanScene(const std::string& planner, const twin::Scene& scene, const 
     meta.timings_s["perception"] = perception_s;
     planner::pickplace::PickPlaceRequest request =
         MakeSensorRequest(capture.frames, capture.target, cell, networks.get(), options.planner);
+    // A target the sensors hardly see, or estimate outside the pick region (an object left near
+    // its edge, the estimate's error beyond it): no plan for this trial, not bad input (the twin
+    // made the request).
+    const planner::pickplace::RequestTargetProblem problem = planner::pickplace::SeenTargetProblem(request);
+    if (!problem.field.empty()) {
+      out.failure = planner::pickplace::ToString(planner::pickplace::FailureClass::kNoCandidate);
+      out.message = "no plan for this target (" + problem.field + "): " + problem.message;
+      out.frames = std::move(capture.frames);
+      out.target = capture.target;
+      meta.timings_s["pipeline_total"] = perception_s;
+      return out;
+    }
     // Validate before returning: the perceived twin of this very capture.
     std::unique_ptr<ValidationHook> hook;
     std::ostringstream quiet;

@@ -97,6 +97,8 @@ TEST(ClutterProtocol, RemovesThePlacedObjectAndPlansTheNext) {
   EXPECT_EQ(trials[1].target_original_index, trials[0].left_after[0].original_index);
   EXPECT_TRUE(trials.back().scene_done);
   for (const auto& t : trials) EXPECT_GT(t.plan_s, 0.0);
+  // An executed plan keeps the planner's own line beside the verdict.
+  EXPECT_NE(trials[0].plan_message.find("grasp"), std::string::npos) << trials[0].plan_message;
 }
 
 TEST(ClutterProtocol, TwoConsecutiveFailuresEndTheSceneAndItResumesFromATrial) {
@@ -235,6 +237,7 @@ TEST(EvaluationSummary, SuccessAndClearRatios) {
   t.left_after.push_back({1, twin::PoseWxyz{{0.1, 0.2, 0.3}, {0.5, 0.5, 0.5, 0.5}}});
   t.stage_s.emplace_back("plan_total", 0.25);
   t.grs_bin_used = 1;
+  t.plan_message = "candidate 1 of 3 survivors (bin 2)";
   const workflows::TrialRecord back = workflows::TrialFromJson(workflows::ToJson(t));
   EXPECT_EQ(workflows::ToJson(back), workflows::ToJson(t));
   EXPECT_EQ(back.grs_bin_used, 1);
@@ -242,6 +245,8 @@ TEST(EvaluationSummary, SuccessAndClearRatios) {
   nlohmann::json old_line = workflows::ToJson(t);
   old_line.erase("grs_bin_used");
   EXPECT_EQ(workflows::TrialFromJson(old_line).grs_bin_used, -1);
+  old_line.erase("plan_message");
+  EXPECT_EQ(workflows::TrialFromJson(old_line).plan_message, "");
 }
 
 TEST(EvaluationConfig, ShardsAndFlagsAreChecked) {

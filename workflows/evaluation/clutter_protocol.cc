@@ -211,6 +211,7 @@ std::vector<TrialRecord> RunClutterScene(const twin::Scene& generated, int scene
       t.message = p.message;
     } else {
       t.motion_s = p.plan.planned.back().t_s;
+      t.plan_message = p.message;
       const std::string label = "eval_scene" + std::to_string(scene_index) + "_trial" + std::to_string(t.trial);
       const Executed e = ExecuteAndJudge(scene, p, options, label);
       t.outcome = VerdictClass(e.verdict);

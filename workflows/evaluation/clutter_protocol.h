@@ -33,7 +33,8 @@ struct TrialRecord {
   std::string target;                  // object name
   int target_original_index = 0;
   std::string outcome;                 // "success" or a failure class (FailureClasses())
-  std::string message;
+  std::string message;                 // the planner's failure, or the judge's verdict of the executed plan
+  std::string plan_message;            // executed plans: the planner's own line (which candidate, bin, GRS, hand region)
   double plan_s = 0.0;                 // wall time of the planning call [s] (less networks load / renderer setup)
   double motion_s = 0.0;               // duration of the planned trajectory [s] (0 when no plan)
   double tracking_max_rad = -1.0;      // executed plan: max joint error against the plan [rad]; -1 = not executed

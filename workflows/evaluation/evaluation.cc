@@ -338,6 +338,7 @@ nlohmann::json ToJson(const TrialRecord& t) {
                       {"target_original_index", t.target_original_index},
                       {"outcome", t.outcome},
                       {"message", t.message},
+                      {"plan_message", t.plan_message},
                       {"plan_s", t.plan_s},
                       {"motion_s", t.motion_s},
                       {"tracking_max_rad", t.tracking_max_rad},
@@ -368,6 +369,7 @@ TrialRecord TrialFromJson(const nlohmann::json& j) {
   t.target_original_index = j.at("target_original_index").get<int>();
   t.outcome = j.at("outcome").get<std::string>();
   t.message = j.at("message").get<std::string>();
+  t.plan_message = j.value("plan_message", "");  // absent before 2026-12-21
   t.plan_s = j.at("plan_s").get<double>();
   t.motion_s = j.at("motion_s").get<double>();
   t.tracking_max_rad = j.value("tracking_max_rad", -1.0);  // absent before issue 11

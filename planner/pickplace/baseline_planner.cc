@@ -159,7 +159,7 @@ PickPlaceResult BaselinePlanner::Plan(const PickPlaceRequest& request) const {
     t0 = Clock::now();
     const int points = HandRegionPoints(g.X_WH, g.width_m, o.gripper, perception.target_cloud_W_m);
     hand_region_s += Since(t0);
-    if (points < o.hand_region_min_points) continue;
+    if (points < o.hand_region.min_region_points) continue;
     ++result.survivors;
     t0 = Clock::now();
     ++result.pick_trajectory_solves;

@@ -186,11 +186,9 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
     // whose pads meet an outline square enough to the closing axis before the others (GRS order
     // within each rank).
     const double approach_back_m = diffik::PickPlaceSpec{}.approach_back_m;  // the specs above keep it
-    HandRegionLimits limits = o.hand_region;
-    limits.min_region_points = o.hand_region_min_points;
     for (Survivor& v : survivors)
-      v.candidate.hand_region =
-          CheckHandRegion(v.candidate.X_WH_pick, o.gripper, approach_back_m, perception.target_cloud_W_m, limits);
+      v.candidate.hand_region = CheckHandRegion(v.candidate.X_WH_pick, o.gripper, approach_back_m,
+                                                perception.target_cloud_W_m, o.hand_region);
     if (o.ablations.hand_region_order)
       std::stable_sort(survivors.begin(), survivors.end(), [](const Survivor& a, const Survivor& b) {
         return a.candidate.hand_region.Rank() > b.candidate.hand_region.Rank();

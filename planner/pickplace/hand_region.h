@@ -30,8 +30,9 @@ int OpenHandSweepPoints(const Eigen::Isometry3d& X_WH, const grasp::GripperGeome
 // point towards each pad; the steepest step dy/dx of that outline between neighbouring slices,
 // either side, as an angle. A face square to the closing axis gives 0, a box closed across its
 // corner 45 deg. -1 when fewer than 3 slices hold 3 points.
+inline constexpr int kOutlineSlices = 5;
 double ContactOutlineAngleRad(const Eigen::Isometry3d& X_WH, const grasp::GripperGeometry& gripper,
-                              const std::vector<Eigen::Vector3d>& cloud_W_m, int slices = 5);
+                              const std::vector<Eigen::Vector3d>& cloud_W_m, int slices = kOutlineSlices);
 
 // The check the diffusion planner orders its survivors by: at least min_region_points in the
 // closing region of the open hand and fewer than min_sweep_points in the open hand's sweep
@@ -45,7 +46,7 @@ struct HandRegionCheck {
   int Rank() const { return (passed ? 2 : 0) + (passed && outline_ok ? 1 : 0); }  // higher first
 };
 struct HandRegionLimits {
-  int min_region_points = 3;
+  int min_region_points = 3;  // both planners (the baseline's hand-region test)
   int min_sweep_points = 10;
   double sweep_inset_m = 0.002;
   double max_outline_angle_rad = 0.4363323129985824;  // 25 deg

@@ -46,7 +46,8 @@ void PlannerOptions::Validate() const {
     throw twinpick::InputError(kOptions, "ff_quality_threshold", "must be in [0, 1]");
   if (baseline_max_grasps < 1 || baseline_max_grasps > 1000)
     throw twinpick::InputError(kOptions, "baseline_max_grasps", "must be in [1, 1000]");
-  if (hand_region_min_points < 0) throw twinpick::InputError(kOptions, "hand_region_min_points", "must be >= 0");
+  if (hand_region.min_region_points < 0)
+    throw twinpick::InputError(kOptions, "hand_region.min_region_points", "must be >= 0");
   if (hand_region.min_sweep_points < 1)
     throw twinpick::InputError(kOptions, "hand_region.min_sweep_points", "must be >= 1");
   if (!(hand_region.sweep_inset_m >= 0.0 && hand_region.sweep_inset_m <= 0.01))

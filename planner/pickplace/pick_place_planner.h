@@ -74,10 +74,11 @@ struct PlannerOptions {
   double critic_threshold = 0.5;     // pose critic probability of the pick pose needed to survive
   bool stochastic = true;            // add the process noise (DenoisingTwists with a generator)
   int max_motion_attempts = 8;       // survivors tried with the dense motion per bin
-  // The hand-region check (planner/pickplace/hand_region.h): survivors whose open hand has
-  // hand_region_min_points (below) target points between its pads and fewer than
-  // min_sweep_points in its fingers' approach sweep and palm are tried first, and among them
-  // those whose contact outline is within max_outline_angle_rad of square to the closing axis.
+  // The hand-region check (planner/pickplace/hand_region.h). Baseline: a grasp needs
+  // min_region_points target cloud points in its closing region ("intersects"). Diffusion:
+  // survivors with that many between the open pads and fewer than min_sweep_points in the
+  // fingers' approach sweep and palm are tried first, and among them those whose contact outline
+  // is within max_outline_angle_rad of square to the closing axis.
   HandRegionLimits hand_region;
   // Threads for the candidates (denoising, polish): 0 = the machine's cores. The plan is the same
   // whatever the count (each candidate has its own noise generator, seeded from `seed`).
@@ -87,7 +88,6 @@ struct PlannerOptions {
   // docs/results.md "The baseline's detector threshold").
   double ff_quality_threshold = 0.7;
   int baseline_max_grasps = 64;
-  int hand_region_min_points = 3;    // target cloud points in the closing region needed ("intersects"; both planners)
   int place_yaws = 12;
   // perception (issue 10): the collision world from the depth frames
   perception::DepthWorldOptions depth_world;   // region: set from the cell's pick square

@@ -251,8 +251,11 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
                        " N, validness " + std::to_string(c.validness) + ", hand region " +
                        std::to_string(c.hand_region.region_points) + " / sweep " +
                        std::to_string(c.hand_region.sweep_points) + " points, outline " +
-                       std::to_string(static_cast<int>(std::lround(c.hand_region.outline_angle_rad * 180.0 / M_PI))) +
-                       " deg" + (c.hand_region.passed ? "" : " (check failed)");
+                       (c.hand_region.outline_angle_rad < 0.0
+                            ? std::string("unknown")
+                            : std::to_string(static_cast<int>(std::lround(c.hand_region.outline_angle_rad * 180.0 / M_PI))) +
+                                  " deg") +
+                       (c.hand_region.passed ? "" : " (check failed)");
       break;
     }
     const double motion_s = Since(t0) - polish_in_motion_s;

@@ -80,7 +80,10 @@ Verdict JudgeOutcome(const mjModel& m, const mjData& d, const CellIndex& idx, co
   // Final object state: tilt, place error, resting on the rack, still touching the gripper.
   v.tilt_deg = TiltDeg(d, body, task.upright_axis_O);
   const Eigen::Vector3d p_WO(d.xpos[3 * body], d.xpos[3 * body + 1], d.xpos[3 * body + 2]);
-  v.place_error_m = (p_WO - task.place_target_W_m).head<2>().norm();
+  // The place error is the object's centre of mass, not its frame origin: a mesh's origin may lie
+  // anywhere (a scanned can's 8.4 cm off its axis), and the target is where the object should stand.
+  const Eigen::Vector3d p_W_com(d.xipos[3 * body], d.xipos[3 * body + 1], d.xipos[3 * body + 2]);
+  v.place_error_m = (p_W_com - task.place_target_W_m).head<2>().norm();
   v.on_rack = BodiesTouch(m, d, body, idx.rack_body);
   v.touching_gripper = false;
   for (int b = 1; b < m.nbody; ++b)

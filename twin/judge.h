@@ -11,7 +11,7 @@ namespace twinpick::twin {
 
 struct JudgeOptions {
   double max_tilt_deg = 15.0;         // upright: angle of the upright axis to world z
-  double max_place_error_m = 0.05;    // horizontal distance of the object origin to the target
+  double max_place_error_m = 0.05;    // horizontal distance of the object's centre of mass to the target
   double drop_slip_m = 0.03;          // object moved this far in the hand frame while held = dropped
   double lift_detect_m = 0.02;        // object counts as lifted once this far above its start
   double max_tracking_error_rad = 0.005;  // executed joints this far from the plan: a finding

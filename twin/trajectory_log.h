@@ -82,7 +82,7 @@ struct Verdict {
   bool success = false;
   std::string reason;            // one-line summary for the operator
   double tilt_deg = 0.0;         // angle between the object's upright axis and world z
-  double place_error_m = 0.0;    // horizontal distance from the target place position
+  double place_error_m = 0.0;    // horizontal distance of the centre of mass from the target place position
   bool on_rack = false;
   bool touching_gripper = false;
   bool dropped = false;          // object fell below the table or rack level during transport

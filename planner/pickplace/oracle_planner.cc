@@ -25,6 +25,17 @@ Eigen::Isometry3d BodyPose(const mjData& d, int body) {
   return X;
 }
 
+// The body frame X_WO moved, across the upright axis only, to the centre of mass com_W: the
+// frame's origin then stands over the object's centre, at the height the origin had.
+Eigen::Isometry3d CentredOnCom(const Eigen::Isometry3d& X_WO, const Eigen::Vector3d& com_W,
+                               const Eigen::Vector3d& upright_axis_O) {
+  const Eigen::Vector3d up_O = upright_axis_O.normalized();
+  const Eigen::Vector3d com_O = X_WO.inverse() * com_W;
+  Eigen::Isometry3d X = X_WO;
+  X.translation() = X_WO * (com_O - com_O.dot(up_O) * up_O);
+  return X;
+}
+
 // The object's desired place pose: upright axis along world z, its current yaw kept (the
 // coupled QP is free to change the yaw), base centre just above the place target.
 Eigen::Isometry3d UprightPlacePose(const Eigen::Isometry3d& X_WO, const Eigen::Vector3d& upright_axis_O,
@@ -168,10 +179,13 @@ OracleResult PlanOracle(const mjModel& m, const mjData& d, const twin::CellIndex
     return result;
   }
 
-  // Try candidates in score order: coupled pick/place IK, then the dense motion.
-  const Eigen::Isometry3d X_WO = BodyPose(d, body);
-  const Eigen::Isometry3d X_WO_place = UprightPlacePose(X_WO, scene.objects[target].descriptor.upright_axis_O,
-                                                        scene.place_target_W_m, options.place_clearance_m);
+  // Try candidates in score order: coupled pick/place IK, then the dense motion. The object's frame
+  // is moved across its upright axis onto its centre of mass (a mesh origin may lie anywhere: a
+  // scanned can's 8.4 cm off its axis), so the place puts the object's centre on the target.
+  const Eigen::Vector3d& upright_axis_O = scene.objects[target].descriptor.upright_axis_O;
+  const Eigen::Isometry3d X_WO = CentredOnCom(BodyPose(d, body), com_W, upright_axis_O);
+  const Eigen::Isometry3d X_WO_place =
+      UprightPlacePose(X_WO, upright_axis_O, scene.place_target_W_m, options.place_clearance_m);
   kinematics::Vector7d q_ready;
   for (int j = 0; j < 7; ++j) q_ready[j] = twin::kReadyPoseRad[j];
   motion::PickPlaceMotionOptions motion_options = options.motion;

@@ -117,10 +117,10 @@ CheckResult CheckGripperEvents(const twinpick::JointTrajectory& plan, const std:
       if (opens > 1)
         out.push_back(Make(open->t_s, "gripper", opens, 1, "opens",
                            "gripper opens " + std::to_string(opens) + " times; a pick-and-place opens once"));
-      // The object, carried rigidly from the grasp, is over the place target at the open.
+      // The object's centre of mass, carried rigidly from the grasp, is over the place target at the open.
       const Eigen::Isometry3d X_WT_release = open->X_WT;
       const Eigen::Isometry3d carry = X_WT_release * close->X_WT.inverse();
-      const Eigen::Vector3d p_obj = carry * obj.X_WO.translation();
+      const Eigen::Vector3d p_obj = carry * obj.p_W_com;
       const double horizontal = (p_obj - p_place_W).head<2>().norm();
       if (horizontal > options.max_place_error_m)
         out.push_back(Make(open->t_s, "gripper open", horizontal, options.max_place_error_m, "m",

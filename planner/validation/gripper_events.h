@@ -27,7 +27,7 @@ struct GripperCheckOptions {
   double grasp_tolerance_m = 0.01;   // TCP at most this far outside the target's bounding box at the close
   double settle_window_s = 0.5;      // after a close/open command the TCP must stay ...
   double settle_travel_m = 0.005;    // ... within this distance (the fingers need time)
-  double max_place_error_m = 0.05;   // carried object's origin to the place target, horizontally (the judge's bound)
+  double max_place_error_m = 0.05;   // carried object's centre of mass to the place target, horizontally (the judge's bound)
   double max_release_height_m = 0.05;// object's lowest point above the place target at the open, at most
   double max_release_depth_m = 0.01; // ... and not pushed below it by more than this
 };

@@ -14,6 +14,7 @@ SceneGeometry::SceneGeometry(const mjModel& m, const mjData& d, const twin::Cell
     o.X_WO.translation() = Eigen::Vector3d(d.xpos[3 * body], d.xpos[3 * body + 1], d.xpos[3 * body + 2]);
     o.X_WO.linear() = Eigen::Quaterniond(d.xquat[4 * body], d.xquat[4 * body + 1], d.xquat[4 * body + 2],
                                          d.xquat[4 * body + 3]).toRotationMatrix();
+    o.p_W_com = Eigen::Vector3d(d.xipos[3 * body], d.xipos[3 * body + 1], d.xipos[3 * body + 2]);
     o.box_lo_O.setConstant(std::numeric_limits<double>::infinity());
     o.box_hi_O.setConstant(-std::numeric_limits<double>::infinity());
     // Every mesh geom: its compiled hull in the collision model and its vertices.

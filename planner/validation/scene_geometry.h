@@ -18,6 +18,7 @@ namespace twinpick::planner::validation {
 struct ObjectGeometry {
   std::string name;                        // "obj_<i>"
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();  // body pose at rest
+  Eigen::Vector3d p_W_com = Eigen::Vector3d::Zero();       // centre of mass at rest (what the judge places)
   std::vector<Eigen::Vector3d> vertices_W; // hull vertices of its mesh geoms at rest [m]
   Eigen::Vector3d box_lo_O = Eigen::Vector3d::Zero(), box_hi_O = Eigen::Vector3d::Zero();  // bounds in the body frame
   std::vector<int> shapes;                 // its shape ids in the collision model

@@ -57,6 +57,32 @@ TEST(Judge, SixCentimetresOffFails) {
   EXPECT_NE(v.reason.find("off target"), std::string::npos) << v.reason;
 }
 
+TEST(Judge, MeasuresThePlaceAtTheCentreOfMassNotTheFrameOrigin) {
+  // A body whose origin lies 6 cm beside its cylinder (as a scanned mesh's may): the cylinder
+  // stands on the target, the origin 6 cm off it. The object is placed.
+  const std::string xml =
+      "<worldbody><body name=\"obj_0\" pos=\"0.34 -0.40 0.0605\"><freejoint/>"
+      "<geom name=\"obj_0_geom\" type=\"cylinder\" size=\"0.03 0.05\" pos=\"0.06 0 0.05\" mass=\"0.4\" "
+      "condim=\"4\" friction=\"0.8 0.005 0.0001\"/></body></worldbody>";
+  auto m = testing::CellWith(xml);
+  auto d = MakeData(*m);
+  const CellIndex idx = CellIndex::Resolve(*m);
+  mj_forward(m.get(), d.get());
+  TrajectoryPoint p;
+  p.q_rad = planner::ReadyConfiguration();
+  JointTrajectory hold = {p, p};
+  hold[1].t_s = 0.5;
+  ExecutorOptions options;
+  options.hold_after_s = 1.0;
+  const ExecutionResult run = ExecuteTrajectory(*m, *d, idx, hold, options);
+  JudgeTask task;
+  const int site = idx.rack_place_site;
+  task.place_target_W_m = Eigen::Vector3d(d->site_xpos[3 * site], d->site_xpos[3 * site + 1], d->site_xpos[3 * site + 2]);
+  const Verdict v = JudgeOutcome(*m, *d, idx, task, run);
+  EXPECT_TRUE(v.success) << v.reason;
+  EXPECT_LT(v.place_error_m, 0.002);
+}
+
 TEST(Judge, DroppedOnTheFloorFails) {
   const Verdict v = JudgeStill("1.3 0.0 -0.7495", "1 0 0 0");
   EXPECT_FALSE(v.success);

@@ -45,6 +45,8 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
   cmd->add_flag("--no-bin-conditioning", config->no_bin_conditioning, "ablation (diffusion): no GRS-bin conditioning");
   cmd->add_flag("--no-hand-region-order", config->no_hand_region_order,
                 "ablation (diffusion): survivors not ordered by the hand-region check (docs/pickplace.md)");
+  cmd->add_flag("--no-pad-overlap-order", config->no_pad_overlap_order,
+                "ablation (diffusion): the hand-region order ignores how far the target reaches into the pads");
   cmd->add_option("--weights", config->weights, "network weights file (diffusion / baseline), e.g. the detector-free model");
   cmd->add_flag("--preplace-refine", config->preplace_refine,
                 "re-estimate the object's pose in the hand at the rack camera and re-solve the place");

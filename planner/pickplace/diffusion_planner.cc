@@ -182,13 +182,15 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
       std::stable_sort(survivors.begin(), survivors.end(),
                        [](const Survivor& a, const Survivor& b) { return a.candidate.grs_N > b.candidate.grs_N; });
     // The hand-region check on the observed target cloud: survivors whose open hand has the
-    // target between its pads and does not run into it on the approach go first, those of them
-    // whose pads meet an outline square enough to the closing axis before the others (GRS order
-    // within each rank).
+    // target between its pads and does not run into it on the approach go first; of them, those
+    // the target reaches deep into the pads before the others, and within each those whose pads
+    // meet an outline square enough to the closing axis (GRS order within each rank).
     const double approach_back_m = diffik::PickPlaceSpec{}.approach_back_m;  // the specs above keep it
-    for (Survivor& v : survivors)
+    for (Survivor& v : survivors) {
       v.candidate.hand_region = CheckHandRegion(v.candidate.X_WH_pick, o.gripper, approach_back_m,
                                                 perception.target_cloud_W_m, o.hand_region);
+      if (!o.ablations.pad_overlap_order) v.candidate.hand_region.deep = false;
+    }
     if (o.ablations.hand_region_order)
       std::stable_sort(survivors.begin(), survivors.end(), [](const Survivor& a, const Survivor& b) {
         return a.candidate.hand_region.Rank() > b.candidate.hand_region.Rank();
@@ -250,7 +252,11 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
                        " survivors (bin " + std::to_string(bin) + "), GRS " + std::to_string(c.grs_N) +
                        " N, validness " + std::to_string(c.validness) + ", hand region " +
                        std::to_string(c.hand_region.region_points) + " / sweep " +
-                       std::to_string(c.hand_region.sweep_points) + " points, outline " +
+                       std::to_string(c.hand_region.sweep_points) + " points, pad overlap " +
+                       (c.hand_region.pad_overlap_m < 0.0
+                            ? std::string("unknown")
+                            : std::to_string(static_cast<int>(std::lround(c.hand_region.pad_overlap_m * 1000.0))) + " mm") +
+                       ", outline " +
                        (c.hand_region.outline_angle_rad < 0.0
                             ? std::string("unknown")
                             : std::to_string(static_cast<int>(std::lround(c.hand_region.outline_angle_rad * 180.0 / M_PI))) +

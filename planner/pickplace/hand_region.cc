@@ -3,7 +3,9 @@
 #include "planner/pickplace/hand_region.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 
 namespace twinpick::planner::pickplace {
 namespace {
@@ -52,6 +54,24 @@ int SweepPointsH(const grasp::GripperGeometry& gripper, double approach_back_m, 
   return static_cast<int>(std::count_if(cloud_H.begin(), cloud_H.end(), [&](const Eigen::Vector3d& p) {
     return finger_pos.Contains(p) || finger_neg.Contains(p) || palm.Contains(p);
   }));
+}
+
+double PadOverlapH(const grasp::GripperGeometry& gripper, const std::vector<Eigen::Vector3d>& cloud_H) {
+  // The three target points nearest the palm in the closing region of the fully open hand.
+  const BoxH region = ClosingRegion(gripper, 0.5 * gripper.max_width_m);
+  std::array<double, 3> nearest_z;
+  nearest_z.fill(std::numeric_limits<double>::infinity());
+  int count = 0;
+  for (const Eigen::Vector3d& p : cloud_H) {
+    if (!region.Contains(p)) continue;
+    ++count;
+    if (p.z() >= nearest_z[2]) continue;
+    nearest_z[2] = p.z();
+    std::sort(nearest_z.begin(), nearest_z.end());
+  }
+  if (count < 3) return -1.0;
+  const double tip_z = 0.5 * gripper.pad_length_m;
+  return tip_z - std::max(nearest_z[2], -tip_z);
 }
 
 double OutlineAngleH(const grasp::GripperGeometry& gripper, const std::vector<Eigen::Vector3d>& cloud_H, int slices) {
@@ -104,6 +124,11 @@ int OpenHandSweepPoints(const Eigen::Isometry3d& X_WH, const grasp::GripperGeome
   return SweepPointsH(gripper, approach_back_m, inset_m, InHandFrame(X_WH, cloud_W_m));
 }
 
+double PadOverlapM(const Eigen::Isometry3d& X_WH, const grasp::GripperGeometry& gripper,
+                   const std::vector<Eigen::Vector3d>& cloud_W_m) {
+  return PadOverlapH(gripper, InHandFrame(X_WH, cloud_W_m));
+}
+
 double ContactOutlineAngleRad(const Eigen::Isometry3d& X_WH, const grasp::GripperGeometry& gripper,
                               const std::vector<Eigen::Vector3d>& cloud_W_m, int slices) {
   return OutlineAngleH(gripper, InHandFrame(X_WH, cloud_W_m), slices);
@@ -117,6 +142,8 @@ HandRegionCheck CheckHandRegion(const Eigen::Isometry3d& X_WH, const grasp::Grip
   c.region_points = RegionPointsH(gripper.max_width_m, gripper, cloud_H);
   c.sweep_points = SweepPointsH(gripper, approach_back_m, limits.sweep_inset_m, cloud_H);
   c.passed = c.region_points >= limits.min_region_points && c.sweep_points < limits.min_sweep_points;
+  c.pad_overlap_m = PadOverlapH(gripper, cloud_H);
+  c.deep = c.pad_overlap_m >= limits.min_pad_overlap_m;
   c.outline_angle_rad = OutlineAngleH(gripper, cloud_H, kOutlineSlices);
   c.outline_ok = c.outline_angle_rad < limits.max_outline_angle_rad;
   return c;

@@ -34,21 +34,34 @@ inline constexpr int kOutlineSlices = 5;
 double ContactOutlineAngleRad(const Eigen::Isometry3d& X_WH, const grasp::GripperGeometry& gripper,
                               const std::vector<Eigen::Vector3d>& cloud_W_m, int slices = kOutlineSlices);
 
+// How far [m] the target reaches into the pads along the approach: from the fingertips
+// (z_H = pad_length/2) back to the target's point nearest the palm in the closing region (the
+// whole opening; the third nearest, so that two stray depth pixels do not count), at most the
+// pad length. A target whose top only meets the fingertips' last millimetres slips out of the
+// pads. -1 when fewer than 3 points lie in the region.
+double PadOverlapM(const Eigen::Isometry3d& X_WH, const grasp::GripperGeometry& gripper,
+                   const std::vector<Eigen::Vector3d>& cloud_W_m);
+
 // The check the diffusion planner orders its survivors by: at least min_region_points in the
 // closing region of the open hand and fewer than min_sweep_points in the open hand's sweep
-// (passed), and the contact outline's angle below max_outline_angle_rad (or unknown).
+// (passed), the target reaching at least min_pad_overlap_m into the pads (deep), and the contact
+// outline's angle below max_outline_angle_rad (or unknown).
 struct HandRegionCheck {
   int region_points = 0;
   int sweep_points = 0;
+  double pad_overlap_m = -1.0;
   double outline_angle_rad = -1.0;
   bool passed = false;
+  bool deep = false;
   bool outline_ok = false;
-  int Rank() const { return (passed ? 2 : 0) + (passed && outline_ok ? 1 : 0); }  // higher first
+  // Higher first: passed and deep and outline, passed and deep, passed and outline, passed, the rest.
+  int Rank() const { return passed ? 1 + (deep ? 2 : 0) + (outline_ok ? 1 : 0) : 0; }
 };
 struct HandRegionLimits {
   int min_region_points = 3;  // both planners (the baseline's hand-region test)
   int min_sweep_points = 10;
   double sweep_inset_m = 0.002;
+  double min_pad_overlap_m = 0.025;  // of the 30 mm pad
   double max_outline_angle_rad = 0.4363323129985824;  // 25 deg
 };
 HandRegionCheck CheckHandRegion(const Eigen::Isometry3d& X_WH, const grasp::GripperGeometry& gripper,

@@ -52,6 +52,8 @@ void PlannerOptions::Validate() const {
     throw twinpick::InputError(kOptions, "hand_region.min_sweep_points", "must be >= 1");
   if (!(hand_region.sweep_inset_m >= 0.0 && hand_region.sweep_inset_m <= 0.01))
     throw twinpick::InputError(kOptions, "hand_region.sweep_inset_m", "must be in [0, 0.01] m");
+  if (!(hand_region.min_pad_overlap_m >= 0.0 && hand_region.min_pad_overlap_m <= 0.1))
+    throw twinpick::InputError(kOptions, "hand_region.min_pad_overlap_m", "must be in [0, 0.1] m");
   if (!(hand_region.max_outline_angle_rad > 0.0 && hand_region.max_outline_angle_rad <= 1.5707963267948966))
     throw twinpick::InputError(kOptions, "hand_region.max_outline_angle_rad", "must be in (0, pi/2] rad");
   if (place_yaws < 1 || place_yaws > 360) throw twinpick::InputError(kOptions, "place_yaws", "must be in [1, 360]");

@@ -57,6 +57,7 @@ struct PlannerAblations {
   bool pose_critic = true;       // false: the pose critic (weights that hold one) is not applied
   bool bin_conditioning = true;  // false: one pass with grs_bin = -1 (no bin)
   bool hand_region_order = true; // diffusion; false: survivors are not ordered by the hand-region check
+  bool pad_overlap_order = true; // diffusion; false: the hand-region order ignores the pad overlap
 };
 
 struct PlannerOptions {

@@ -274,6 +274,7 @@ TEST(EvaluationConfig, ShardsAndFlagsAreChecked) {
       {[](workflows::EvaluationConfig& x) { x.no_valid_mask = true; }, "--no-valid-mask"},
       {[](workflows::EvaluationConfig& x) { x.no_bin_conditioning = true; }, "--no-bin-conditioning"},
       {[](workflows::EvaluationConfig& x) { x.no_hand_region_order = true; }, "--no-hand-region-order"},
+      {[](workflows::EvaluationConfig& x) { x.no_pad_overlap_order = true; }, "--no-pad-overlap-order"},
       {[](workflows::EvaluationConfig& x) { x.weights = "/nonexistent.pt"; }, "--weights"},
       {[](workflows::EvaluationConfig& x) { x.catalog = "/nonexistent_catalog.json"; }, "--objects"},
       {[](workflows::EvaluationConfig& x) { x.ff_threshold = 0.7; }, "--ff-threshold"},  // baseline only
@@ -313,6 +314,14 @@ TEST(EvaluationConfig, ShardsAndFlagsAreChecked) {
   EXPECT_NE(h.Label().find("no hand-region order"), std::string::npos) << h.Label();
   EXPECT_TRUE(workflows::ConfigFromJson(h.GroupIdentity(), "test").no_hand_region_order);
   EXPECT_FALSE(c.GroupIdentity().contains("no_hand_region_order"));
+  workflows::EvaluationConfig po = c;
+  po.planner = "diffusion";
+  po.no_pad_overlap_order = true;
+  EXPECT_NO_THROW(po.Validate());
+  EXPECT_NE(po.Command().find("--no-pad-overlap-order"), std::string::npos) << po.Command();
+  EXPECT_NE(po.Label().find("no pad-overlap order"), std::string::npos) << po.Label();
+  EXPECT_TRUE(workflows::ConfigFromJson(po.GroupIdentity(), "test").no_pad_overlap_order);
+  EXPECT_FALSE(c.GroupIdentity().contains("no_pad_overlap_order"));
   // A baseline threshold is part of the command, the identity and the label, and survives the JSON.
   workflows::EvaluationConfig b = c;
   b.planner = "baseline";

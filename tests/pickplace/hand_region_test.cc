@@ -90,6 +90,33 @@ std::vector<Eigen::Vector3d> TurnedSquareTop(double yaw_rad) {
   return cloud;
 }
 
+TEST(HandRegion, ThePadOverlapIsHowFarTheTargetReachesIntoThePads) {
+  const grasp::GripperGeometry gripper;  // 30 mm pads centred on the TCP
+  // TCP 10 mm below the top face: the face is 10 mm behind the TCP, 25 mm from the fingertips.
+  EXPECT_NEAR(PadOverlapM(TopGrasp({0, 0, -0.01}), gripper, TopFace(0.02)), 0.025, 1e-9);
+  // TCP 10 mm above it: only the fingertips' last 5 mm meet the target.
+  EXPECT_NEAR(PadOverlapM(TopGrasp({0, 0, 0.01}), gripper, TopFace(0.02)), 0.005, 1e-9);
+  // TCP 30 mm below it: the whole pad (the overlap is at most the pad length).
+  EXPECT_NEAR(PadOverlapM(TopGrasp({0, 0, -0.03}), gripper, TopFace(0.02)), 0.030, 1e-9);
+  // Nothing between the pads: unknown.
+  EXPECT_EQ(PadOverlapM(TopGrasp({0.05, 0, -0.01}), gripper, TopFace(0.02)), -1.0);
+  // Two stray points nearer the palm do not count.
+  std::vector<Eigen::Vector3d> stray = TopFace(0.02);
+  stray.emplace_back(0, 0, 0.03);
+  stray.emplace_back(0.002, 0, 0.03);
+  EXPECT_NEAR(PadOverlapM(TopGrasp({0, 0, 0.01}), gripper, stray), 0.005, 1e-9);
+}
+
+TEST(HandRegion, ADeepGraspRanksBeforeAShallowOne) {
+  const grasp::GripperGeometry gripper;
+  const HandRegionCheck deep = CheckHandRegion(TopGrasp({0, 0, -0.01}), gripper, 0.10, TopFace(0.02), HandRegionLimits{});
+  const HandRegionCheck shallow = CheckHandRegion(TopGrasp({0, 0, 0.01}), gripper, 0.10, TopFace(0.02), HandRegionLimits{});
+  EXPECT_TRUE(deep.passed && deep.deep);
+  EXPECT_TRUE(shallow.passed);
+  EXPECT_FALSE(shallow.deep);
+  EXPECT_GT(deep.Rank(), shallow.Rank());
+}
+
 TEST(HandRegion, TheContactOutlineAngleIsThatOfTheFacesTheFingersMeet) {
   const grasp::GripperGeometry gripper;
   const Eigen::Isometry3d X_WH = TopGrasp({0, 0, -0.01});

@@ -33,6 +33,7 @@ struct EvaluationConfig {
   bool no_pose_critic = false;   // ablation (diffusion): weights with a pose critic, critic not applied
   bool no_bin_conditioning = false;
   bool no_hand_region_order = false;  // ablation (diffusion): survivors not ordered by the hand-region check
+  bool no_pad_overlap_order = false;  // ablation (diffusion): the hand-region order ignores the pad overlap
   std::string weights;            // "" = the planner's default weights
   bool preplace_refine = false;   // re-estimate the in-hand pose at the rack camera before placing
   // What the perception planners' sensors do (issue 10; the oracle plans from ground truth and

@@ -26,6 +26,7 @@ struct BinOutcome {
   int converged = 0;        // couplings and place converged
   int survivors = 0;        // and passed the validness mask
   int motion_attempts = 0;
+  int deferred = 0;         // survivors that failed the hand-region check, left for the last bin
   FailureClass motion_failure = FailureClass::kTrajectory;
   std::string message;
 };
@@ -209,12 +210,19 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
       result.timings_s["polish"] += polish_s;
       return polish_s;
     };
-    // Dense motion for the converged survivors in order; the first that passes wins.
+    // Dense motion for the converged survivors in order; the first that passes wins. Outside the
+    // last bin, survivors that failed the hand-region check are not tried: the next bin's that
+    // pass it come first (docs/pickplace.md, step 4).
+    const bool defer_failed = o.ablations.hand_region_order && o.ablations.hand_region_defer && bin != bins.back();
     t0 = Clock::now();
     double polish_in_motion_s = 0.0;
     int converged_tried = 0;  // converged survivors reached so far
     for (size_t i = 0; i < survivors.size(); ++i) {
       if (outcome.motion_attempts >= o.max_motion_attempts) break;
+      if (defer_failed && !survivors[i].candidate.hand_region.passed) {
+        ++outcome.deferred;
+        continue;
+      }
       const int problem = survivors[i].problem;
       polish_in_motion_s += polish(problem);
       PlanCandidate& c = survivors[i].candidate;

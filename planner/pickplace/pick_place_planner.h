@@ -58,6 +58,7 @@ struct PlannerAblations {
   bool bin_conditioning = true;  // false: one pass with grs_bin = -1 (no bin)
   bool hand_region_order = true; // diffusion; false: survivors are not ordered by the hand-region check
   bool pad_overlap_order = true; // diffusion; false: the hand-region order ignores the pad overlap
+  bool hand_region_defer = true; // diffusion; false: a bin tries its survivors that failed the hand-region check before the next bin runs
 };
 
 struct PlannerOptions {

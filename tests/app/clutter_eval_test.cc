@@ -275,6 +275,7 @@ TEST(EvaluationConfig, ShardsAndFlagsAreChecked) {
       {[](workflows::EvaluationConfig& x) { x.no_bin_conditioning = true; }, "--no-bin-conditioning"},
       {[](workflows::EvaluationConfig& x) { x.no_hand_region_order = true; }, "--no-hand-region-order"},
       {[](workflows::EvaluationConfig& x) { x.no_pad_overlap_order = true; }, "--no-pad-overlap-order"},
+      {[](workflows::EvaluationConfig& x) { x.no_hand_region_defer = true; }, "--no-hand-region-defer"},
       {[](workflows::EvaluationConfig& x) { x.weights = "/nonexistent.pt"; }, "--weights"},
       {[](workflows::EvaluationConfig& x) { x.catalog = "/nonexistent_catalog.json"; }, "--objects"},
       {[](workflows::EvaluationConfig& x) { x.ff_threshold = 0.7; }, "--ff-threshold"},  // baseline only
@@ -322,6 +323,14 @@ TEST(EvaluationConfig, ShardsAndFlagsAreChecked) {
   EXPECT_NE(po.Label().find("no pad-overlap order"), std::string::npos) << po.Label();
   EXPECT_TRUE(workflows::ConfigFromJson(po.GroupIdentity(), "test").no_pad_overlap_order);
   EXPECT_FALSE(c.GroupIdentity().contains("no_pad_overlap_order"));
+  workflows::EvaluationConfig hd = c;
+  hd.planner = "diffusion";
+  hd.no_hand_region_defer = true;
+  EXPECT_NO_THROW(hd.Validate());
+  EXPECT_NE(hd.Command().find("--no-hand-region-defer"), std::string::npos) << hd.Command();
+  EXPECT_NE(hd.Label().find("no hand-region defer"), std::string::npos) << hd.Label();
+  EXPECT_TRUE(workflows::ConfigFromJson(hd.GroupIdentity(), "test").no_hand_region_defer);
+  EXPECT_FALSE(c.GroupIdentity().contains("no_hand_region_defer"));
   // A baseline threshold is part of the command, the identity and the label, and survives the JSON.
   workflows::EvaluationConfig b = c;
   b.planner = "baseline";

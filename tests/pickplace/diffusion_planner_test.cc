@@ -186,6 +186,35 @@ TEST_F(DiffusionPlannerTest, GrsBinsFallBackFromTheHighestBin) {
   EXPECT_EQ(res.candidates, 3 * r.options.batch);
 }
 
+TEST_F(DiffusionPlannerTest, SurvivorsThatFailTheHandRegionCheckWaitForTheLastBin) {
+  // Bins 2 and 1 converge 6 cm back along the approach from the known grasp (the pads close on
+  // air: the check fails, the voxel is valid), bin 0 onto the known grasp.
+  PickPlaceRequest r = Request();
+  r.options.ablations.bin_conditioning = true;
+  const learning::DetectorVolumes wide_valid = testing::VolumesAround(fixture_->perception, *grasp_, 0.95, 25.0, 12.0);
+  r.volumes = &wide_valid;
+  const Eigen::Isometry3d X_g = grasp_->X_WH;
+  Eigen::Isometry3d X_raised = X_g;
+  X_raised.translation() -= 0.06 * X_g.linear().col(2);
+  int calls = 0;
+  r.twist_field = [&](const std::vector<Eigen::Isometry3d>& X, int k) {
+    const int pass = calls++ / (r.options.denoising_steps * r.options.batch);
+    return testing::TwistsToward(pass < 2 ? X_raised : X_g, X, k);
+  };
+  const PickPlaceResult deferred = DiffusionPlanner().Plan(r);
+  ASSERT_TRUE(deferred.ok) << ToString(deferred.failure) << ": " << deferred.message;
+  EXPECT_EQ(deferred.grs_bin_used, 0);
+  EXPECT_TRUE(deferred.chosen.hand_region.passed) << deferred.message;
+  // Without the deferral bin 2 executes its survivor that closes on air.
+  r.options.ablations.hand_region_defer = false;
+  calls = 0;
+  const PickPlaceResult at_once = DiffusionPlanner().Plan(r);
+  ASSERT_TRUE(at_once.ok) << ToString(at_once.failure) << ": " << at_once.message;
+  EXPECT_EQ(at_once.grs_bin_used, 2);
+  EXPECT_FALSE(at_once.chosen.hand_region.passed) << at_once.message;
+  EXPECT_NE(at_once.message.find("(check failed)"), std::string::npos) << at_once.message;
+}
+
 TEST_F(DiffusionPlannerTest, SamePlanWhateverTheThreadCount) {
   // The networks' reverse process with noise, every candidate on its own generator: 1, 2 and 3
   // threads give the same candidates, counts and plan (issue 13).

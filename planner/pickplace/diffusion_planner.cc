@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <mutex>
 #include <random>
 
@@ -26,7 +27,6 @@ struct BinOutcome {
   int converged = 0;        // couplings and place converged
   int survivors = 0;        // and passed the validness mask
   int motion_attempts = 0;
-  int deferred = 0;         // survivors that failed the hand-region check, left for the last bin
   FailureClass motion_failure = FailureClass::kTrajectory;
   std::string message;
 };
@@ -91,6 +91,86 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
   BinOutcome last;
   int total_converged = 0;
 
+  // One bin's candidates; kept past the bin when some of its survivors were deferred.
+  struct BinProblems {
+    int bin = -1;
+    std::vector<DenoisingProblem> problems;
+    std::vector<char> polished;  // per problem
+  };
+  struct Survivor {
+    PlanCandidate candidate;
+    int problem = -1;  // index into BinProblems::problems
+  };
+  // Polish a candidate when its turn comes (the couplings and the place converge with the pick
+  // held); returns the polish time.
+  const auto polish = [&](BinProblems& b, int i) {
+    if (b.polished[i]) return 0.0;  // polished already (a deferred survivor)
+    const auto t_polish = Clock::now();
+    world.collision->SetIgnored(world.target_shape, GraspIgnoredLinks(), true);
+    b.problems[i].Polish(o.polish_iterations);
+    world.collision->SetIgnored(world.target_shape, GraspIgnoredLinks(), false);
+    b.polished[i] = 1;
+    const double polish_s = Since(t_polish);
+    result.timings_s["polish"] += polish_s;
+    return polish_s;
+  };
+  // Try survivor i of `list`: polish, then the dense motion and the caller's validation. One that
+  // does not converge or misses the place spec makes way for the next. True when it is the plan.
+  const auto try_survivor = [&](BinProblems& b, std::vector<Survivor>& list, size_t i, BinOutcome& outcome,
+                                int& converged_tried, double& polish_in_motion_s) {
+    const int problem = list[i].problem;
+    polish_in_motion_s += polish(b, problem);
+    PlanCandidate& c = list[i].candidate;
+    c.configs = b.problems[problem].Configurations();
+    c.X_WH_pick = b.problems[problem].HandPose(0);
+    if (!c.configs.ok || !PlaceMeetsSpec(places[problem % places.size()], c.configs.X_WO_place, world.upright_axis_O))
+      return false;
+    ++converged_tried;
+    ++outcome.motion_attempts;
+    ++result.pick_trajectory_solves;
+    ++result.place_trajectory_solves;
+    motion_options.carried_capsules_T = CarriedCapsules_T(world, c.X_WH_pick);
+    const motion::PickPlaceMotion motion = motion::BuildPickPlaceMotion(
+        *world.kin, *world.collision, c.configs, world.q_ready_rad, world.q_ready_rad, motion_options);
+    for (const auto& [stage, s] : motion.timings_s) result.timings_s["motion_" + stage] += s;
+    if (!motion.ok) {
+      outcome.motion_failure = IsPrmStage(motion.failed_stage) ? FailureClass::kPrm : FailureClass::kTrajectory;
+      outcome.message = "motion (" + motion.failed_stage + "): " + motion.message;
+      return false;
+    }
+    // Validate before returning: a complete plan the caller turns down makes way for the next.
+    std::string why;
+    if (request.accept_plan && !request.accept_plan(motion.trajectory, &why)) {
+      ++result.validation_rejections;
+      outcome.motion_failure = FailureClass::kValidation;
+      outcome.message = "validation: " + why;
+      return false;
+    }
+    result.ok = true;
+    result.plan = motion.trajectory;
+    result.chosen = c;
+    for (size_t j = i + 1; j < list.size(); ++j) result.alternatives.push_back(list[j].candidate);
+    result.grs_bin_used = b.bin;
+    result.message = "candidate " + std::to_string(converged_tried) + " of " + std::to_string(list.size()) +
+                     " survivors (bin " + std::to_string(b.bin) + "), GRS " + std::to_string(c.grs_N) +
+                     " N, validness " + std::to_string(c.validness) + ", hand region " +
+                     std::to_string(c.hand_region.region_points) + " / sweep " +
+                     std::to_string(c.hand_region.sweep_points) + " points, pad overlap " +
+                     (c.hand_region.pad_overlap_m < 0.0
+                          ? std::string("unknown")
+                          : std::to_string(static_cast<int>(std::lround(c.hand_region.pad_overlap_m * 1000.0))) + " mm") +
+                     ", outline " +
+                     (c.hand_region.outline_angle_rad < 0.0
+                          ? std::string("unknown")
+                          : std::to_string(static_cast<int>(std::lround(c.hand_region.outline_angle_rad * 180.0 / M_PI))) +
+                                " deg") +
+                     (c.hand_region.passed ? "" : " (check failed)");
+    return true;
+  };
+  // Survivors that failed the hand-region check outside the last bin, with their bins' candidates.
+  std::vector<std::unique_ptr<BinProblems>> deferred_bins;
+  std::vector<std::vector<Survivor>> deferred;
+
   // The pose critic applies after the voxel mask when the weights hold one (issue 12).
   const bool use_critic = o.ablations.validness_mask && o.ablations.pose_critic && request.networks != nullptr &&
                           request.networks->info().pose_critic;
@@ -103,7 +183,9 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
                          : HeuristicInitialPoses(volumes->Centre_W(), 0.08, o.batch, 0.5, rng);
     const InitialConfigurations init =
         MakeInitialConfigurations(*world.kin, *world.collision, seeds, X_init, p_top, init_options, rng);
-    std::vector<DenoisingProblem> problems;
+    auto bin_problems = std::make_unique<BinProblems>();
+    bin_problems->bin = bin;
+    std::vector<DenoisingProblem>& problems = bin_problems->problems;
     problems.reserve(init.q_pick_rad.size());
     for (size_t i = 0; i < init.q_pick_rad.size(); ++i) {
       const ResolvedPlace& place = places[i % places.size()];
@@ -151,10 +233,6 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
     // Selection before the polish (which holds the pick TCP where the reverse process left it):
     // the validness mask at the pick TCP voxel, the pose critic, the GRS sort.
     t0 = Clock::now();
-    struct Survivor {
-      PlanCandidate candidate;
-      int problem = -1;  // index into problems
-    };
     std::vector<Survivor> survivors;  // inside the cube, voxel validness
     for (size_t i = 0; i < problems.size(); ++i) {
       PlanCandidate c;
@@ -197,80 +275,23 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
         return a.candidate.hand_region.Rank() > b.candidate.hand_region.Rank();
       });
     result.timings_s["selection"] += Since(t0);
-    // Polish a candidate when its turn comes (the couplings and the place converge with the pick
-    // held); one that does not converge or misses the place spec makes way for the next.
-    std::vector<char> polished(problems.size(), 0);
-    const auto polish = [&](int i) {
-      const auto t_polish = Clock::now();
-      world.collision->SetIgnored(world.target_shape, GraspIgnoredLinks(), true);
-      problems[i].Polish(o.polish_iterations);
-      world.collision->SetIgnored(world.target_shape, GraspIgnoredLinks(), false);
-      polished[i] = 1;
-      const double polish_s = Since(t_polish);
-      result.timings_s["polish"] += polish_s;
-      return polish_s;
-    };
     // Dense motion for the converged survivors in order; the first that passes wins. Outside the
-    // last bin, survivors that failed the hand-region check are not tried: the next bin's that
-    // pass it come first (docs/pickplace.md, step 4).
+    // last bin, survivors that failed the hand-region check wait: the next bin's that pass it come
+    // first, and they are tried after the last bin (docs/pickplace.md, step 4).
+    bin_problems->polished.assign(problems.size(), 0);
+    std::vector<char>& polished = bin_problems->polished;
     const bool defer_failed = o.ablations.hand_region_order && o.ablations.hand_region_defer && bin != bins.back();
+    std::vector<Survivor> waiting;
     t0 = Clock::now();
     double polish_in_motion_s = 0.0;
     int converged_tried = 0;  // converged survivors reached so far
     for (size_t i = 0; i < survivors.size(); ++i) {
       if (outcome.motion_attempts >= o.max_motion_attempts) break;
       if (defer_failed && !survivors[i].candidate.hand_region.passed) {
-        ++outcome.deferred;
+        waiting.push_back(survivors[i]);
         continue;
       }
-      const int problem = survivors[i].problem;
-      polish_in_motion_s += polish(problem);
-      PlanCandidate& c = survivors[i].candidate;
-      c.configs = problems[problem].Configurations();
-      c.X_WH_pick = problems[problem].HandPose(0);
-      if (!c.configs.ok || !PlaceMeetsSpec(places[problem % places.size()], c.configs.X_WO_place, world.upright_axis_O))
-        continue;
-      ++converged_tried;
-      ++outcome.motion_attempts;
-      ++result.pick_trajectory_solves;
-      ++result.place_trajectory_solves;
-      motion_options.carried_capsules_T = CarriedCapsules_T(world, c.X_WH_pick);
-      const motion::PickPlaceMotion motion = motion::BuildPickPlaceMotion(
-          *world.kin, *world.collision, c.configs, world.q_ready_rad, world.q_ready_rad, motion_options);
-      for (const auto& [stage, s] : motion.timings_s) result.timings_s["motion_" + stage] += s;
-      if (!motion.ok) {
-        outcome.motion_failure = IsPrmStage(motion.failed_stage) ? FailureClass::kPrm : FailureClass::kTrajectory;
-        outcome.message = "motion (" + motion.failed_stage + "): " + motion.message;
-        continue;
-      }
-      // Validate before returning: a complete plan the caller turns down makes way for the next.
-      std::string why;
-      if (request.accept_plan && !request.accept_plan(motion.trajectory, &why)) {
-        ++result.validation_rejections;
-        outcome.motion_failure = FailureClass::kValidation;
-        outcome.message = "validation: " + why;
-        continue;
-      }
-      result.ok = true;
-      result.plan = motion.trajectory;
-      result.chosen = c;
-      for (size_t j = i + 1; j < survivors.size(); ++j) result.alternatives.push_back(survivors[j].candidate);
-      result.grs_bin_used = bin;
-      result.message = "candidate " + std::to_string(converged_tried) + " of " + std::to_string(survivors.size()) +
-                       " survivors (bin " + std::to_string(bin) + "), GRS " + std::to_string(c.grs_N) +
-                       " N, validness " + std::to_string(c.validness) + ", hand region " +
-                       std::to_string(c.hand_region.region_points) + " / sweep " +
-                       std::to_string(c.hand_region.sweep_points) + " points, pad overlap " +
-                       (c.hand_region.pad_overlap_m < 0.0
-                            ? std::string("unknown")
-                            : std::to_string(static_cast<int>(std::lround(c.hand_region.pad_overlap_m * 1000.0))) + " mm") +
-                       ", outline " +
-                       (c.hand_region.outline_angle_rad < 0.0
-                            ? std::string("unknown")
-                            : std::to_string(static_cast<int>(std::lround(c.hand_region.outline_angle_rad * 180.0 / M_PI))) +
-                                  " deg") +
-                       (c.hand_region.passed ? "" : " (check failed)");
-      break;
+      if (try_survivor(*bin_problems, survivors, i, outcome, converged_tried, polish_in_motion_s)) break;
     }
     const double motion_s = Since(t0) - polish_in_motion_s;
     result.timings_s["motion"] += motion_s;
@@ -303,6 +324,26 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
     if (result.ok) break;
     // Keep the most advanced failure across bins.
     if (outcome.motion_attempts > 0 || last.motion_attempts == 0) last = outcome;
+    if (!waiting.empty()) {
+      deferred_bins.push_back(std::move(bin_problems));
+      deferred.push_back(std::move(waiting));
+    }
+  }
+
+  // No bin gave a plan: the deferred survivors, highest bin first, in their order.
+  for (size_t b = 0; b < deferred_bins.size() && !result.ok; ++b) {
+    BinOutcome outcome;
+    t0 = Clock::now();
+    double polish_in_motion_s = 0.0;
+    int converged_tried = 0;
+    for (size_t i = 0; i < deferred[b].size(); ++i) {
+      if (outcome.motion_attempts >= o.max_motion_attempts) break;
+      if (try_survivor(*deferred_bins[b], deferred[b], i, outcome, converged_tried, polish_in_motion_s)) break;
+    }
+    const double motion_s = Since(t0) - polish_in_motion_s;
+    result.timings_s["motion"] += motion_s;
+    result.trajectory_ik_s += motion_s;
+    if (!result.ok && outcome.motion_attempts > 0) last = outcome;
   }
 
   if (!result.ok) {

@@ -213,6 +213,21 @@ TEST_F(DiffusionPlannerTest, SurvivorsThatFailTheHandRegionCheckWaitForTheLastBi
   EXPECT_EQ(at_once.grs_bin_used, 2);
   EXPECT_FALSE(at_once.chosen.hand_region.passed) << at_once.message;
   EXPECT_NE(at_once.message.find("(check failed)"), std::string::npos) << at_once.message;
+  // Deferred, not dropped: when bins 1 and 0 give nothing (they end 30 cm above the grasp,
+  // outside the detector's cube), bin 2's survivor is tried after the last bin.
+  r.options.ablations.hand_region_defer = true;
+  calls = 0;
+  Eigen::Isometry3d X_away = X_g;
+  X_away.translation().z() += 0.30;
+  r.twist_field = [&](const std::vector<Eigen::Isometry3d>& X, int k) {
+    const int pass = calls++ / (r.options.denoising_steps * r.options.batch);
+    return testing::TwistsToward(pass >= 1 ? X_away : X_raised, X, k);
+  };
+  const PickPlaceResult late = DiffusionPlanner().Plan(r);
+  ASSERT_TRUE(late.ok) << ToString(late.failure) << ": " << late.message;
+  EXPECT_EQ(late.grs_bin_used, 2);
+  EXPECT_EQ(late.candidates, 3 * r.options.batch);
+  EXPECT_FALSE(late.chosen.hand_region.passed) << late.message;
 }
 
 TEST_F(DiffusionPlannerTest, SamePlanWhateverTheThreadCount) {

@@ -11,9 +11,9 @@
 namespace twinpick::twin {
 namespace {
 
-// Put a 6 cm x 10 cm cylinder where pos/quat say, hold the arm at ready, judge the outcome.
-Verdict JudgeStill(const std::string& pos, const std::string& quat, double gripper = 0.0) {
-  auto m = testing::CellWith(testing::CylinderObjectXml(0, 0.03, 0.10, 0.4, pos, quat));
+// The cell with the object(s) of scene_xml, the arm held at ready, the outcome judged.
+Verdict JudgeStillXml(const std::string& scene_xml, double gripper = 0.0) {
+  auto m = testing::CellWith(scene_xml);
   auto d = MakeData(*m);
   const CellIndex idx = CellIndex::Resolve(*m);
   mj_forward(m.get(), d.get());
@@ -30,6 +30,11 @@ Verdict JudgeStill(const std::string& pos, const std::string& quat, double gripp
   const int site = idx.rack_place_site;
   task.place_target_W_m = Eigen::Vector3d(d->site_xpos[3 * site], d->site_xpos[3 * site + 1], d->site_xpos[3 * site + 2]);
   return JudgeOutcome(*m, *d, idx, task, run);
+}
+
+// Put a 6 cm x 10 cm cylinder where pos/quat say, hold the arm at ready, judge the outcome.
+Verdict JudgeStill(const std::string& pos, const std::string& quat, double gripper = 0.0) {
+  return JudgeStillXml(testing::CylinderObjectXml(0, 0.03, 0.10, 0.4, pos, quat), gripper);
 }
 
 TEST(Judge, UprightOnRackPasses) {
@@ -64,21 +69,7 @@ TEST(Judge, MeasuresThePlaceAtTheCentreOfMassNotTheFrameOrigin) {
       "<worldbody><body name=\"obj_0\" pos=\"0.34 -0.40 0.0605\"><freejoint/>"
       "<geom name=\"obj_0_geom\" type=\"cylinder\" size=\"0.03 0.05\" pos=\"0.06 0 0.05\" mass=\"0.4\" "
       "condim=\"4\" friction=\"0.8 0.005 0.0001\"/></body></worldbody>";
-  auto m = testing::CellWith(xml);
-  auto d = MakeData(*m);
-  const CellIndex idx = CellIndex::Resolve(*m);
-  mj_forward(m.get(), d.get());
-  TrajectoryPoint p;
-  p.q_rad = planner::ReadyConfiguration();
-  JointTrajectory hold = {p, p};
-  hold[1].t_s = 0.5;
-  ExecutorOptions options;
-  options.hold_after_s = 1.0;
-  const ExecutionResult run = ExecuteTrajectory(*m, *d, idx, hold, options);
-  JudgeTask task;
-  const int site = idx.rack_place_site;
-  task.place_target_W_m = Eigen::Vector3d(d->site_xpos[3 * site], d->site_xpos[3 * site + 1], d->site_xpos[3 * site + 2]);
-  const Verdict v = JudgeOutcome(*m, *d, idx, task, run);
+  const Verdict v = JudgeStillXml(xml);
   EXPECT_TRUE(v.success) << v.reason;
   EXPECT_LT(v.place_error_m, 0.002);
 }

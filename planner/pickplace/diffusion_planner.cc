@@ -91,15 +91,16 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
   BinOutcome last;
   int total_converged = 0;
 
+  struct Survivor {
+    PlanCandidate candidate;
+    int problem = -1;  // index into BinProblems::problems
+  };
   // One bin's candidates; kept past the bin when some of its survivors were deferred.
   struct BinProblems {
     int bin = -1;
     std::vector<DenoisingProblem> problems;
-    std::vector<char> polished;  // per problem
-  };
-  struct Survivor {
-    PlanCandidate candidate;
-    int problem = -1;  // index into BinProblems::problems
+    std::vector<char> polished;    // per problem
+    std::vector<Survivor> waiting;  // failed the hand-region check, tried after the last bin
   };
   // Polish a candidate when its turn comes (the couplings and the place converge with the pick
   // held); returns the polish time.
@@ -167,9 +168,26 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
                      (c.hand_region.passed ? "" : " (check failed)");
     return true;
   };
-  // Survivors that failed the hand-region check outside the last bin, with their bins' candidates.
+  // The dense motion for `list` in order (at most max_motion_attempts), until one is the plan;
+  // with `defer`, survivors that failed the hand-region check go to b.waiting instead.
+  const auto try_in_order = [&](BinProblems& b, std::vector<Survivor>& list, bool defer, BinOutcome& outcome) {
+    const auto t_motion = Clock::now();
+    double polish_in_motion_s = 0.0;
+    int converged_tried = 0;  // converged survivors reached so far
+    for (size_t i = 0; i < list.size(); ++i) {
+      if (outcome.motion_attempts >= o.max_motion_attempts) break;
+      if (defer && !list[i].candidate.hand_region.passed) {
+        b.waiting.push_back(list[i]);
+        continue;
+      }
+      if (try_survivor(b, list, i, outcome, converged_tried, polish_in_motion_s)) break;
+    }
+    const double motion_s = Since(t_motion) - polish_in_motion_s;
+    result.timings_s["motion"] += motion_s;
+    result.trajectory_ik_s += motion_s;
+  };
+  // Bins with survivors that failed the hand-region check outside the last bin.
   std::vector<std::unique_ptr<BinProblems>> deferred_bins;
-  std::vector<std::vector<Survivor>> deferred;
 
   // The pose critic applies after the voxel mask when the weights hold one (issue 12).
   const bool use_critic = o.ablations.validness_mask && o.ablations.pose_critic && request.networks != nullptr &&
@@ -279,23 +297,9 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
     // last bin, survivors that failed the hand-region check wait: the next bin's that pass it come
     // first, and they are tried after the last bin (docs/pickplace.md, step 4).
     bin_problems->polished.assign(problems.size(), 0);
-    std::vector<char>& polished = bin_problems->polished;
+    const std::vector<char>& polished = bin_problems->polished;
     const bool defer_failed = o.ablations.hand_region_order && o.ablations.hand_region_defer && bin != bins.back();
-    std::vector<Survivor> waiting;
-    t0 = Clock::now();
-    double polish_in_motion_s = 0.0;
-    int converged_tried = 0;  // converged survivors reached so far
-    for (size_t i = 0; i < survivors.size(); ++i) {
-      if (outcome.motion_attempts >= o.max_motion_attempts) break;
-      if (defer_failed && !survivors[i].candidate.hand_region.passed) {
-        waiting.push_back(survivors[i]);
-        continue;
-      }
-      if (try_survivor(*bin_problems, survivors, i, outcome, converged_tried, polish_in_motion_s)) break;
-    }
-    const double motion_s = Since(t0) - polish_in_motion_s;
-    result.timings_s["motion"] += motion_s;
-    result.trajectory_ik_s += motion_s;
+    try_in_order(*bin_problems, survivors, defer_failed, outcome);
     // No motion attempt in any bin yet: polish the rest too, so that a failed plan can say how
     // many candidates converged (invalid grasp) or none did (IK).
     if (!result.ok && outcome.motion_attempts == 0 && last.motion_attempts == 0) {
@@ -324,25 +328,13 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
     if (result.ok) break;
     // Keep the most advanced failure across bins.
     if (outcome.motion_attempts > 0 || last.motion_attempts == 0) last = outcome;
-    if (!waiting.empty()) {
-      deferred_bins.push_back(std::move(bin_problems));
-      deferred.push_back(std::move(waiting));
-    }
+    if (!bin_problems->waiting.empty()) deferred_bins.push_back(std::move(bin_problems));
   }
 
   // No bin gave a plan: the deferred survivors, highest bin first, in their order.
   for (size_t b = 0; b < deferred_bins.size() && !result.ok; ++b) {
     BinOutcome outcome;
-    t0 = Clock::now();
-    double polish_in_motion_s = 0.0;
-    int converged_tried = 0;
-    for (size_t i = 0; i < deferred[b].size(); ++i) {
-      if (outcome.motion_attempts >= o.max_motion_attempts) break;
-      if (try_survivor(*deferred_bins[b], deferred[b], i, outcome, converged_tried, polish_in_motion_s)) break;
-    }
-    const double motion_s = Since(t0) - polish_in_motion_s;
-    result.timings_s["motion"] += motion_s;
-    result.trajectory_ik_s += motion_s;
+    try_in_order(*deferred_bins[b], deferred_bins[b]->waiting, false, outcome);
     if (!result.ok && outcome.motion_attempts > 0) last = outcome;
   }
 

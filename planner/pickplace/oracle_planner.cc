@@ -8,6 +8,7 @@
 #include "planner/grasp/body_mesh.h"
 #include "planner/kinematics/arm_kinematics.h"
 #include "planner/kinematics/collision_model.h"
+#include "planner/pickplace/place_targets.h"
 #include "twin/gripper_state.h"
 #include "common/input_error.h"
 
@@ -33,19 +34,6 @@ Eigen::Isometry3d CentredOnCom(const Eigen::Isometry3d& X_WO, const Eigen::Vecto
   const Eigen::Vector3d com_O = X_WO.inverse() * com_W;
   Eigen::Isometry3d X = X_WO;
   X.translation() = X_WO * (com_O - com_O.dot(up_O) * up_O);
-  return X;
-}
-
-// The object's desired place pose: upright axis along world z, its current yaw kept (the
-// coupled QP is free to change the yaw), base centre just above the place target.
-Eigen::Isometry3d UprightPlacePose(const Eigen::Isometry3d& X_WO, const Eigen::Vector3d& upright_axis_O,
-                                   const Eigen::Vector3d& p_target_W, double clearance_m) {
-  // Rotation taking the object's upright axis (in world) onto +z, applied to its orientation.
-  const Eigen::Vector3d up_W = X_WO.linear() * upright_axis_O.normalized();
-  const Eigen::Quaterniond tilt_fix = Eigen::Quaterniond::FromTwoVectors(up_W, Eigen::Vector3d::UnitZ());
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = tilt_fix.toRotationMatrix() * X_WO.linear();
-  X.translation() = p_target_W + Eigen::Vector3d(0, 0, clearance_m);
   return X;
 }
 

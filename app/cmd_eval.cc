@@ -49,8 +49,6 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
                 "ablation (diffusion): the hand-region order ignores how far the target reaches into the pads");
   cmd->add_flag("--no-hand-region-defer", config->no_hand_region_defer,
                 "ablation (diffusion): a bin tries its survivors that failed the hand-region check before the next bin");
-  cmd->add_flag("--no-lazy-fallback", config->no_lazy_fallback,
-                "ablation (diffusion): a bin run while deferred survivors wait is denoised whole, not 4 candidates at a time");
   cmd->add_option("--weights", config->weights, "network weights file (diffusion / baseline), e.g. the detector-free model");
   cmd->add_flag("--preplace-refine", config->preplace_refine,
                 "re-estimate the object's pose in the hand at the rack camera and re-solve the place");

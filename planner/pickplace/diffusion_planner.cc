@@ -218,8 +218,8 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
     result.candidates += static_cast<int>(problems.size());
 
     // Reverse process, each candidate on its own (the thread pool): FK -> the network's twist ->
-    // one coupled QP per step. One noise generator per candidate, seeded in order here, so the
-    // plan does not depend on the thread count.
+    // one coupled QP per step, then the polish. One noise generator per candidate, seeded in
+    // order here, so the plan does not depend on the thread count.
     const int n = static_cast<int>(problems.size());
     std::vector<std::uint64_t> noise_seed(problems.size());
     for (std::uint64_t& s : noise_seed) s = rng();
@@ -227,104 +227,79 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
     std::mutex twist_field_mutex;  // the test hook need not be thread-safe
     const std::unique_ptr<learning::PoseDenoiser> denoiser =
         request.twist_field ? nullptr : request.networks->MakeDenoiser(*volumes, bin);
-    const auto denoise = [&](int lo, int hi) {
-      world.collision->SetIgnored(world.target_shape, GraspIgnoredLinks(), true);
-      const auto t_denoise = Clock::now();
-      parallel::ParallelFor(hi - lo, threads, [&](int j) {
-        const int i = lo + j;
-        std::mt19937_64 noise(noise_seed[i]);
-        for (int k = K; k >= 1; --k) {
-          const auto t_net = Clock::now();
-          learning::Vector6d V;
-          if (denoiser) {
-            V = denoiser->Twist(problems[i].HandPose(0), k, o.stochastic ? &noise : nullptr);
-          } else {
-            const std::lock_guard<std::mutex> lock(twist_field_mutex);
-            const std::vector<learning::Vector6d> field = request.twist_field({problems[i].HandPose(0)}, k);
-            V = field.empty() ? learning::Vector6d::Zero() : field[0];
-          }
-          network_s[i] += Since(t_net);
-          problems[i].StepTwist(V);
+    world.collision->SetIgnored(world.target_shape, GraspIgnoredLinks(), true);
+    t0 = Clock::now();
+    parallel::ParallelFor(n, threads, [&](int i) {
+      std::mt19937_64 noise(noise_seed[i]);
+      for (int k = K; k >= 1; --k) {
+        const auto t_net = Clock::now();
+        learning::Vector6d V;
+        if (denoiser) {
+          V = denoiser->Twist(problems[i].HandPose(0), k, o.stochastic ? &noise : nullptr);
+        } else {
+          const std::lock_guard<std::mutex> lock(twist_field_mutex);
+          const std::vector<learning::Vector6d> field = request.twist_field({problems[i].HandPose(0)}, k);
+          V = field.empty() ? learning::Vector6d::Zero() : field[0];
         }
-      });
-      result.timings_s["denoising"] += Since(t_denoise);
-      world.collision->SetIgnored(world.target_shape, GraspIgnoredLinks(), false);
-    };
+        network_s[i] += Since(t_net);
+        problems[i].StepTwist(V);
+      }
+    });
+    result.timings_s["denoising"] += Since(t0);
+    for (const double s : network_s) result.timings_s["denoising_network"] += s;  // thread time, summed
+    world.collision->SetIgnored(world.target_shape, GraspIgnoredLinks(), false);
     // Selection before the polish (which holds the pick TCP where the reverse process left it):
-    // the validness mask at the pick TCP voxel, the pose critic, the GRS sort, the hand-region
-    // order; candidates lo..hi.
-    const auto select = [&](int lo, int hi) {
-      const auto t_select = Clock::now();
-      std::vector<Survivor> survivors;  // inside the cube, voxel validness
-      for (int i = lo; i < hi; ++i) {
-        PlanCandidate c;
-        c.X_WH_pick = problems[i].HandPose(0);
-        const VoxelScores s = ScoresAt(*volumes, c.X_WH_pick.translation());
-        c.validness = s.validness;
-        c.grs_N = s.grs_N;
-        c.grs_bin = bin;
-        c.place_index = places[i % places.size()].index;
-        if (o.ablations.validness_mask && (!s.inside || s.validness < o.validness_threshold)) continue;
-        survivors.push_back({c, i});
+    // the validness mask at the pick TCP voxel, the pose critic, the GRS sort.
+    t0 = Clock::now();
+    std::vector<Survivor> survivors;  // inside the cube, voxel validness
+    for (size_t i = 0; i < problems.size(); ++i) {
+      PlanCandidate c;
+      c.X_WH_pick = problems[i].HandPose(0);
+      const VoxelScores s = ScoresAt(*volumes, c.X_WH_pick.translation());
+      c.validness = s.validness;
+      c.grs_N = s.grs_N;
+      c.grs_bin = bin;
+      c.place_index = places[i % places.size()].index;
+      if (o.ablations.validness_mask && (!s.inside || s.validness < o.validness_threshold)) continue;
+      survivors.push_back({c, static_cast<int>(i)});
+    }
+    // The pose critic on the whole pick pose (weights that hold one), in one batch.
+    if (use_critic && !survivors.empty()) {
+      std::vector<Eigen::Isometry3d> X;
+      for (const Survivor& v : survivors) X.push_back(v.candidate.X_WH_pick);
+      const std::vector<float> p = request.networks->PoseValidness(*volumes, X);
+      std::vector<Survivor> passed;
+      for (size_t i = 0; i < survivors.size(); ++i) {
+        survivors[i].candidate.pose_validness = p[i];
+        if (p[i] >= o.critic_threshold) passed.push_back(survivors[i]);
       }
-      // The pose critic on the whole pick pose (weights that hold one), in one batch.
-      if (use_critic && !survivors.empty()) {
-        std::vector<Eigen::Isometry3d> X;
-        for (const Survivor& v : survivors) X.push_back(v.candidate.X_WH_pick);
-        const std::vector<float> p = request.networks->PoseValidness(*volumes, X);
-        std::vector<Survivor> passed;
-        for (size_t i = 0; i < survivors.size(); ++i) {
-          survivors[i].candidate.pose_validness = p[i];
-          if (p[i] >= o.critic_threshold) passed.push_back(survivors[i]);
-        }
-        survivors = std::move(passed);
-      }
-      if (o.ablations.grs_sorting)
-        std::stable_sort(survivors.begin(), survivors.end(),
-                         [](const Survivor& a, const Survivor& b) { return a.candidate.grs_N > b.candidate.grs_N; });
-      // The hand-region check on the observed target cloud: survivors whose open hand has the
-      // target between its pads and does not run into it on the approach go first; of them, those
-      // the target reaches deep into the pads before the others, and within each those whose pads
-      // meet an outline square enough to the closing axis (GRS order within each rank).
-      const double approach_back_m = diffik::PickPlaceSpec{}.approach_back_m;  // the specs above keep it
-      for (Survivor& v : survivors) {
-        v.candidate.hand_region = CheckHandRegion(v.candidate.X_WH_pick, o.gripper, approach_back_m,
-                                                  perception.target_cloud_W_m, o.hand_region);
-        if (!o.ablations.pad_overlap_order) v.candidate.hand_region.deep = false;
-      }
-      if (o.ablations.hand_region_order)
-        std::stable_sort(survivors.begin(), survivors.end(), [](const Survivor& a, const Survivor& b) {
-          return a.candidate.hand_region.Rank() > b.candidate.hand_region.Rank();
-        });
-      result.timings_s["selection"] += Since(t_select);
-      return survivors;
-    };
+      survivors = std::move(passed);
+    }
+    if (o.ablations.grs_sorting)
+      std::stable_sort(survivors.begin(), survivors.end(),
+                       [](const Survivor& a, const Survivor& b) { return a.candidate.grs_N > b.candidate.grs_N; });
+    // The hand-region check on the observed target cloud: survivors whose open hand has the
+    // target between its pads and does not run into it on the approach go first; of them, those
+    // the target reaches deep into the pads before the others, and within each those whose pads
+    // meet an outline square enough to the closing axis (GRS order within each rank).
+    const double approach_back_m = diffik::PickPlaceSpec{}.approach_back_m;  // the specs above keep it
+    for (Survivor& v : survivors) {
+      v.candidate.hand_region = CheckHandRegion(v.candidate.X_WH_pick, o.gripper, approach_back_m,
+                                                perception.target_cloud_W_m, o.hand_region);
+      if (!o.ablations.pad_overlap_order) v.candidate.hand_region.deep = false;
+    }
+    if (o.ablations.hand_region_order)
+      std::stable_sort(survivors.begin(), survivors.end(), [](const Survivor& a, const Survivor& b) {
+        return a.candidate.hand_region.Rank() > b.candidate.hand_region.Rank();
+      });
+    result.timings_s["selection"] += Since(t0);
     // Dense motion for the converged survivors in order; the first that passes wins. Outside the
     // last bin, survivors that failed the hand-region check wait: the next bin's that pass it come
     // first, and they are tried after the last bin (docs/pickplace.md, step 4).
     bin_problems->polished.assign(problems.size(), 0);
     const std::vector<char>& polished = bin_problems->polished;
     const bool defer_failed = o.ablations.hand_region_order && o.ablations.hand_region_defer && bin != bins.back();
-    // A bin after deferred survivors is denoised in chunks, each tried before the next is denoised
-    // (step 4's lazy fallback): a plan is already in hand, the bin looks for a better one. There
-    // even the last bin's failed-check survivors wait, for the end of the bin.
-    const bool lazy = o.ablations.lazy_fallback && !deferred_bins.empty() && o.fallback_chunk > 0;
-    const int chunk = lazy ? o.fallback_chunk : n;
-    std::vector<Survivor> survivors;
-    for (int lo = 0; lo < n && !result.ok; lo += chunk) {
-      const int hi = std::min(n, lo + chunk);
-      denoise(lo, hi);
-      std::vector<Survivor> chunk_survivors = select(lo, hi);
-      try_in_order(*bin_problems, chunk_survivors, defer_failed || (lazy && n > chunk), outcome);
-      survivors.insert(survivors.end(), chunk_survivors.begin(), chunk_survivors.end());
-    }
-    // The last bin's own waiting survivors (a chunked last bin) come before the earlier bins'.
-    if (!result.ok && !defer_failed && !bin_problems->waiting.empty()) {
-      std::vector<Survivor> own = std::move(bin_problems->waiting);
-      bin_problems->waiting.clear();
-      try_in_order(*bin_problems, own, false, outcome);
-    }
-    for (const double s : network_s) result.timings_s["denoising_network"] += s;  // thread time, summed
+    try_in_order(*bin_problems, survivors, defer_failed, outcome);
     // No motion attempt in any bin yet: polish the rest too, so that a failed plan can say how
     // many candidates converged (invalid grasp) or none did (IK).
     if (!result.ok && outcome.motion_attempts == 0 && last.motion_attempts == 0) {

@@ -42,8 +42,6 @@ void PlannerOptions::Validate() const {
   if (threads < 0 || threads > 64) throw twinpick::InputError(kOptions, "threads", "must be in [0, 64] (0 = all cores)");
   if (max_motion_attempts < 1 || max_motion_attempts > 256)
     throw twinpick::InputError(kOptions, "max_motion_attempts", "must be in [1, 256]");
-  if (fallback_chunk < 0 || fallback_chunk > 256)
-    throw twinpick::InputError(kOptions, "fallback_chunk", "must be in [0, 256] (0 = the whole bin)");
   if (!(ff_quality_threshold >= 0.0 && ff_quality_threshold <= 1.0))
     throw twinpick::InputError(kOptions, "ff_quality_threshold", "must be in [0, 1]");
   if (baseline_max_grasps < 1 || baseline_max_grasps > 1000)

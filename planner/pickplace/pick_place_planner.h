@@ -59,7 +59,6 @@ struct PlannerAblations {
   bool hand_region_order = true; // diffusion; false: survivors are not ordered by the hand-region check
   bool pad_overlap_order = true; // diffusion; false: the hand-region order ignores the pad overlap
   bool hand_region_defer = true; // diffusion; false: a bin tries its survivors that failed the hand-region check before the next bin runs
-  bool lazy_fallback = true;     // diffusion; false: a bin after deferred survivors is denoised whole before any is tried
 };
 
 struct PlannerOptions {
@@ -77,9 +76,6 @@ struct PlannerOptions {
   double critic_threshold = 0.5;     // pose critic probability of the pick pose needed to survive
   bool stochastic = true;            // add the process noise (DenoisingTwists with a generator)
   int max_motion_attempts = 8;       // survivors tried with the dense motion per bin
-  // A bin run while deferred survivors wait is denoised this many candidates at a time, each
-  // chunk tried before the next is denoised (ablations.lazy_fallback); 0 = the whole bin.
-  int fallback_chunk = 4;
   // The hand-region check (planner/pickplace/hand_region.h). Baseline: a grasp needs
   // min_region_points target cloud points in its closing region ("intersects"). Diffusion:
   // survivors with that many between the open pads and fewer than min_sweep_points in the

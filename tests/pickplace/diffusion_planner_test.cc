@@ -230,37 +230,6 @@ TEST_F(DiffusionPlannerTest, SurvivorsThatFailTheHandRegionCheckWaitForTheLastBi
   EXPECT_FALSE(late.chosen.hand_region.passed) << late.message;
 }
 
-TEST_F(DiffusionPlannerTest, ABinRunWhileSurvivorsWaitIsDenoisedInChunks) {
-  // Bin 2 converges 6 cm back along the approach (its survivors fail the check and wait), bin 1
-  // onto the known grasp: bin 1's first chunk gives the plan, its second is never denoised.
-  PickPlaceRequest r = Request();
-  r.options.ablations.bin_conditioning = true;
-  const learning::DetectorVolumes wide_valid = testing::VolumesAround(fixture_->perception, *grasp_, 0.95, 25.0, 12.0);
-  r.volumes = &wide_valid;
-  r.options.fallback_chunk = 1;  // of the fixture's 2 candidates per bin
-  const Eigen::Isometry3d X_g = grasp_->X_WH;
-  Eigen::Isometry3d X_raised = X_g;
-  X_raised.translation() -= 0.06 * X_g.linear().col(2);
-  int calls = 0;
-  r.twist_field = [&](const std::vector<Eigen::Isometry3d>& X, int k) {
-    const int pass = calls++ / (r.options.denoising_steps * r.options.batch);
-    return testing::TwistsToward(pass < 1 ? X_raised : X_g, X, k);
-  };
-  const int K = r.options.denoising_steps;
-  const PickPlaceResult lazy = DiffusionPlanner().Plan(r);
-  ASSERT_TRUE(lazy.ok) << ToString(lazy.failure) << ": " << lazy.message;
-  EXPECT_EQ(lazy.grs_bin_used, 1);
-  EXPECT_TRUE(lazy.chosen.hand_region.passed) << lazy.message;
-  EXPECT_EQ(lazy.denoising_steps, (r.options.batch + r.options.fallback_chunk) * K);
-  // Ablated: the whole of bin 1 is denoised before any of it is tried; the plan is bin 1's too.
-  r.options.ablations.lazy_fallback = false;
-  calls = 0;
-  const PickPlaceResult whole = DiffusionPlanner().Plan(r);
-  ASSERT_TRUE(whole.ok) << ToString(whole.failure) << ": " << whole.message;
-  EXPECT_EQ(whole.grs_bin_used, 1);
-  EXPECT_EQ(whole.denoising_steps, 2 * r.options.batch * K);
-}
-
 TEST_F(DiffusionPlannerTest, SamePlanWhateverTheThreadCount) {
   // The networks' reverse process with noise, every candidate on its own generator: 1, 2 and 3
   // threads give the same candidates, counts and plan (issue 13).

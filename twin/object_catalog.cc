@@ -171,6 +171,11 @@ ObjectDescriptor ParseObjectDescriptor(const json& j, const std::string& source,
       throw InputError(source, field_prefix + "upright_axis", "must be a unit vector (norm in [0.999, 1.001])");
   }
   if (j.contains("collision_boxes")) d.collision_boxes = ParseCollisionBoxes(j["collision_boxes"], source, field_prefix);
+  if (j.contains("collide_as_hull")) {
+    if (!j["collide_as_hull"].is_boolean())
+      throw InputError(source, field_prefix + "collide_as_hull", "must be true or false");
+    d.collide_as_hull = j["collide_as_hull"].get<bool>();
+  }
   return d;
 }
 

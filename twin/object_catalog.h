@@ -25,6 +25,9 @@ struct ObjectDescriptor {
   // MuJoCo collides a mesh as its convex hull; a non-convex object (an L- or T-part) can list
   // the boxes it is made of instead (at most kMaxCollisionBoxes). Empty: the mesh's hull.
   std::vector<CollisionBox> collision_boxes;
+  // A hollow mesh (a mug, a bowl) collides as convex pieces (twin/hollow_pieces.h) unless this
+  // is true: then as its convex hull, like a solid one.
+  bool collide_as_hull = false;
 };
 
 inline constexpr int kMaxCollisionBoxes = 32;

@@ -20,6 +20,8 @@ namespace twinpick::twin {
 //   upright_axis  3 finite numbers with norm in [0.999, 1.001] (default [0, 0, 1])
 //   collision_boxes  optional array of at most kMaxCollisionBoxes {centre_m: 3 numbers in
 //             [-1, 1], half_size_m: 3 numbers in (0, 0.5]} in the object frame [m]
+//   collide_as_hull  optional boolean (default false): a hollow mesh collides as its convex
+//             hull instead of its convex pieces (twin/hollow_pieces.h)
 // Throws InputError(source, field, allowed range).
 ObjectDescriptor ParseObjectDescriptor(const nlohmann::json& j, const std::string& source,
                                        const std::string& field_prefix, const std::string& base_dir,

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "twin/cell_model.h"
+#include "twin/hollow_pieces.h"
 #include "twin/cell_names.h"
 #include "twin/scene_mjcf.h"
 
@@ -33,6 +34,11 @@ std::string Vec(std::initializer_list<double> xs) {
 // the cell uses 1 and the gripper 2) yet counts as non-visual, so MuJoCo still compiles the
 // convex hull that the oracle's and the validator's worlds read.
 constexpr const char* kNeverCollides = " contype=\"0\" conaffinity=\"4\"";
+// A hollow object's mesh: its hull collides with the cell, the arm and the other objects (a bit,
+// 8, of its own so that it misses the never-colliding meshes above) but not with the gripper,
+// whose pads meet the hollow pieces instead (they collide with the gripper alone: contype 2).
+constexpr const char* kHullNotGripper = " contype=\"8\" conaffinity=\"9\"";
+constexpr const char* kGripperOnly = " contype=\"0\" conaffinity=\"2\"";
 
 }  // namespace
 
@@ -60,6 +66,18 @@ std::string MeshAssetXml(const std::string& name, const TriangleMesh& mesh) {
   return xml + "\"/>\n";
 }
 
+// <mesh> of points only: MuJoCo makes it their convex hull.
+std::string PointMeshAssetXml(const std::string& name, const std::vector<Eigen::Vector3d>& points_m) {
+  std::string xml = "    <mesh name=\"" + name + "\" vertex=\"";
+  char buf[96];
+  for (size_t i = 0; i < points_m.size(); ++i) {
+    const Eigen::Vector3d& v = points_m[i];
+    std::snprintf(buf, sizeof(buf), "%s%.9g %.9g %.9g", i ? " " : "", v.x(), v.y(), v.z());
+    xml += buf;
+  }
+  return xml + "\"/>\n";
+}
+
 std::string SceneToMjcfWithMeshes(const Scene& scene, const std::vector<TriangleMesh>& meshes_O) {
   std::string assets = "  <asset>\n", bodies = "  <worldbody>\n";
   // Objects: one free body with one mesh geom each, placed at its scene pose.
@@ -71,12 +89,17 @@ std::string SceneToMjcfWithMeshes(const Scene& scene, const std::vector<Triangle
     const Eigen::Quaterniond& q = o.R_WO;
     const std::string friction = "friction=\"" + Num(o.descriptor.friction) + " 0.005 0.0001\" condim=\"4\"";
     const bool boxes = !o.descriptor.collision_boxes.empty();
-    // The mesh carries the mass and the look; it collides (as its convex hull) unless boxes stand in.
+    // A hollow mesh (a mug, a bowl) collides as convex pieces, not as its hull (hollow_pieces.h).
+    const HollowPieces hollow =
+        boxes || o.descriptor.collide_as_hull ? HollowPieces{} : DecomposeHollowMesh(meshes_O.at(i));
+    const bool pieced = !hollow.pieces_O_m.empty();
+    // The mesh carries the mass and the look; it collides (as its convex hull) unless boxes stand
+    // in, and with everything but the gripper when pieces stand in for it there.
     bodies += "    <body name=\"" + body + "\" pos=\"" + Vec({o.p_WO_m.x(), o.p_WO_m.y(), o.p_WO_m.z()}) +
               "\" quat=\"" + Vec({q.w(), q.x(), q.y(), q.z()}) + "\">\n" +
               "      <freejoint name=\"" + body + "_joint\"/>\n" +
               "      <geom name=\"" + body + "_geom\" type=\"mesh\" mesh=\"" + body + "_mesh\" mass=\"" +
-              Num(o.descriptor.mass_kg) + "\" " + friction + (boxes ? kNeverCollides : "") +
+              Num(o.descriptor.mass_kg) + "\" " + friction + (boxes ? kNeverCollides : pieced ? kHullNotGripper : "") +
               " rgba=\"" + Vec({c[0], c[1], c[2], 1.0}) + "\"/>\n";
     // Collision boxes: massless, hidden (group names::kCollisionOnlyGroup), the object's friction.
     for (size_t k = 0; k < o.descriptor.collision_boxes.size(); ++k) {
@@ -84,6 +107,14 @@ std::string SceneToMjcfWithMeshes(const Scene& scene, const std::vector<Triangle
       bodies += "      <geom name=\"" + body + "_box" + std::to_string(k) + "\" type=\"box\" pos=\"" +
                 Vec({b.centre_O_m.x(), b.centre_O_m.y(), b.centre_O_m.z()}) + "\" size=\"" +
                 Vec({b.half_size_m.x(), b.half_size_m.y(), b.half_size_m.z()}) + "\" mass=\"0\" " + friction +
+                " group=\"" + std::to_string(names::kCollisionOnlyGroup) + "\" rgba=\"0 0 0 0\"/>\n";
+    }
+    // Hollow pieces: point meshes (MuJoCo collides their hulls), massless and hidden like the boxes;
+    // only the gripper meets them.
+    for (size_t k = 0; k < hollow.pieces_O_m.size(); ++k) {
+      const std::string piece = body + "_piece" + std::to_string(k);
+      assets += PointMeshAssetXml(piece + "_mesh", hollow.pieces_O_m[k]);
+      bodies += "      <geom name=\"" + piece + "\" type=\"mesh\" mesh=\"" + piece + "_mesh\" mass=\"0\" " + friction + kGripperOnly +
                 " group=\"" + std::to_string(names::kCollisionOnlyGroup) + "\" rgba=\"0 0 0 0\"/>\n";
     }
     bodies += "    </body>\n";

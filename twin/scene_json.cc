@@ -61,6 +61,7 @@ void SaveSceneJson(const Scene& scene, const std::string& path) {
                        {"p_WO_m", Array({o.p_WO_m.x(), o.p_WO_m.y(), o.p_WO_m.z()})},
                        {"quat_WO_wxyz", Array({o.R_WO.w(), o.R_WO.x(), o.R_WO.y(), o.R_WO.z()})}});
     if (!d.collision_boxes.empty()) objects.back()["collision_boxes"] = CollisionBoxesJson(d.collision_boxes);
+    if (d.collide_as_hull) objects.back()["collide_as_hull"] = true;
   }
   ordered_json obstacles = ordered_json::array();
   for (const Obstacle& b : scene.obstacles) {

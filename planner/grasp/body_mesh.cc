@@ -3,6 +3,7 @@
 #include <string>
 
 #include "common/input_error.h"
+#include "twin/cell_names.h"
 
 namespace twinpick::planner::grasp {
 namespace {
@@ -20,9 +21,11 @@ void CheckBody(const mjModel& m, int body) {
 MeshW BodyMeshW(const mjModel& m, const mjData& d, int body) {
   CheckBody(m, body);
   MeshW mesh;
-  // Each mesh geom: its vertices through the geom pose, its faces offset to the merged list.
+  // Each drawn mesh geom (not a hollow object's collision pieces): its vertices through the geom
+  // pose, its faces offset to the merged list.
   for (int g = 0; g < m.ngeom; ++g) {
     if (m.geom_bodyid[g] != body || m.geom_type[g] != mjGEOM_MESH) continue;
+    if (m.geom_group[g] == twin::names::kCollisionOnlyGroup) continue;
     const int mesh_id = m.geom_dataid[g];
     if (mesh_id < 0) continue;
     const Eigen::Vector3d p_WG(d.geom_xpos[3 * g], d.geom_xpos[3 * g + 1], d.geom_xpos[3 * g + 2]);

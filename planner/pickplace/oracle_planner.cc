@@ -11,6 +11,7 @@
 #include "planner/pickplace/place_targets.h"
 #include "twin/gripper_state.h"
 #include "common/input_error.h"
+#include "twin/cell_names.h"
 
 namespace twinpick::planner::pickplace {
 namespace {
@@ -138,7 +139,8 @@ OracleResult PlanOracle(const mjModel& m, const mjData& d, const twin::CellIndex
     // MuJoCo's own compiled hull of the object's mesh geom (the twin collides with the same hull).
     int shape = -1;
     for (int g = 0; g < m.ngeom; ++g)
-      if (m.geom_bodyid[g] == idx.object_bodies[i] && m.geom_type[g] == mjGEOM_MESH)
+      if (m.geom_bodyid[g] == idx.object_bodies[i] && m.geom_type[g] == mjGEOM_MESH &&
+          m.geom_group[g] != twin::names::kCollisionOnlyGroup)  // not a hollow object's pieces
         shape = collision.AddCompiledMeshHull(m, d, g, "obj_" + std::to_string(i));
     if (static_cast<int>(i) == target) {
       target_shape = shape;

@@ -2,6 +2,8 @@
 
 #include <limits>
 
+#include "twin/cell_names.h"
+
 namespace twinpick::planner::validation {
 
 SceneGeometry::SceneGeometry(const mjModel& m, const mjData& d, const twin::CellIndex& idx) {
@@ -17,9 +19,11 @@ SceneGeometry::SceneGeometry(const mjModel& m, const mjData& d, const twin::Cell
     o.p_W_com = Eigen::Vector3d(d.xipos[3 * body], d.xipos[3 * body + 1], d.xipos[3 * body + 2]);
     o.box_lo_O.setConstant(std::numeric_limits<double>::infinity());
     o.box_hi_O.setConstant(-std::numeric_limits<double>::infinity());
-    // Every mesh geom: its compiled hull in the collision model and its vertices.
+    // Every drawn mesh geom: its compiled hull in the collision model and its vertices (a hollow
+    // object's collision pieces lie inside that hull: the check stays conservative).
     for (int g = 0; g < m.ngeom; ++g) {
       if (m.geom_bodyid[g] != body || m.geom_type[g] != mjGEOM_MESH) continue;
+      if (m.geom_group[g] == twin::names::kCollisionOnlyGroup) continue;
       o.shapes.push_back(collision_->AddCompiledMeshHull(m, d, g, o.name));
       const int mesh = m.geom_dataid[g];
       const Eigen::Vector3d c(d.geom_xpos[3 * g], d.geom_xpos[3 * g + 1], d.geom_xpos[3 * g + 2]);

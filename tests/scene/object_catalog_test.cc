@@ -147,6 +147,12 @@ TEST_F(Descriptor, CollisionBoxesAreReadInMetres) {
   EXPECT_TRUE(LoadObjectDescriptor(Write(R"({"mesh": "box.obj", "mass_kg": 0.3})")).collision_boxes.empty());
 }
 
+TEST_F(Descriptor, CollideAsHullIsOptionalAndBoolean) {
+  EXPECT_FALSE(LoadObjectDescriptor(Write(R"({"mesh": "box.obj", "mass_kg": 0.3})")).collide_as_hull);
+  EXPECT_TRUE(LoadObjectDescriptor(Write(R"({"mesh": "box.obj", "mass_kg": 0.3, "collide_as_hull": true})")).collide_as_hull);
+  ExpectError(R"({"mesh": "box.obj", "mass_kg": 0.3, "collide_as_hull": 1})", "collide_as_hull");
+}
+
 TEST_F(Descriptor, BadFieldsNameFileFieldAndRange) {
   ExpectError(R"({"mesh": "box.obj", "mass_kg": 0.2, "collision_boxes": []})", "collision_boxes");
   ExpectError(R"({"mesh": "box.obj", "mass_kg": 0.2, "collision_boxes": [{"centre_m": [0, 0, 0]}]})",

@@ -41,6 +41,7 @@ void ExpectSameScene(const Scene& a, const Scene& b) {
       EXPECT_EQ(x.descriptor.collision_boxes[k].centre_O_m, y.descriptor.collision_boxes[k].centre_O_m);
       EXPECT_EQ(x.descriptor.collision_boxes[k].half_size_m, y.descriptor.collision_boxes[k].half_size_m);
     }
+    EXPECT_EQ(x.descriptor.collide_as_hull, y.descriptor.collide_as_hull);
     EXPECT_EQ(x.p_WO_m, y.p_WO_m);
     EXPECT_EQ(x.R_WO.coeffs(), y.R_WO.coeffs());
   }
@@ -73,6 +74,7 @@ TEST(SceneJson, CollisionBoxesRoundTrip) {
   b.centre_O_m = Eigen::Vector3d(0.0125, -0.003, 0.02);
   b.half_size_m = Eigen::Vector3d(0.01, 0.015, 0.02);
   s.objects[0].descriptor.collision_boxes = {b, b};
+  s.objects[0].descriptor.collide_as_hull = true;  // (no pieces with boxes anyway; the flag round-trips)
   s.objects[0].descriptor.collision_boxes[1].centre_O_m.x() = -0.0125;
   SaveSceneJson(s, dir.Path("scene.json"));
   const Scene back = LoadSceneJson(dir.Path("scene.json"));

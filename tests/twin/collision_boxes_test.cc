@@ -12,6 +12,7 @@
 #include "twin/grasp_simulation.h"
 #include "twin/scene_mjcf.h"
 #include "twin/wide_object_set.h"
+#include "tests/twin/object_collision_helpers.h"
 
 namespace twinpick::twin {
 namespace {
@@ -32,25 +33,13 @@ GeneratedObject LongWingTPart() {
 // Top grasp across the bar at the middle of its +x wing: approach -z_O, closing along y_O.
 Eigen::Isometry3d AcrossTheWing(const GeneratedObject& t) {
   const CollisionBox &stem = t.descriptor.collision_boxes.at(0), &bar = t.descriptor.collision_boxes.at(1);
-  Eigen::Matrix3d R;
-  R.col(1) = Eigen::Vector3d::UnitY();
-  R.col(2) = -Eigen::Vector3d::UnitZ();
-  R.col(0) = R.col(1).cross(R.col(2));
-  Eigen::Isometry3d X_OH = Eigen::Isometry3d::Identity();
-  X_OH.linear() = R;
-  X_OH.translation() = Eigen::Vector3d(0.5 * (stem.half_size_m.x() + bar.half_size_m.x()), bar.centre_O_m.y(),
-                                       bar.centre_O_m.z());
-  return X_OH;
+  return testing::TopDownClosingAlongY(
+      Eigen::Vector3d(0.5 * (stem.half_size_m.x() + bar.half_size_m.x()), bar.centre_O_m.y(), bar.centre_O_m.z()));
 }
 
 TEST(CollisionBoxes, TheMeshKeepsMassAndLookTheBoxesCollide) {
   const GeneratedObject t = LongWingTPart();
-  Scene scene;
-  SceneObject o;
-  o.descriptor = t.descriptor;
-  o.p_WO_m = Eigen::Vector3d(0.5, 0.0, 0.0);
-  scene.objects.push_back(o);
-  const ModelPtr model = LoadSceneModelWithMeshes(scene, {t.mesh}, MjcfDir());
+  const ModelPtr model = testing::OneObjectModel(t);
   const mjModel& m = *model;
   const int body = mj_name2id(&m, mjOBJ_BODY, "obj_0");
   ASSERT_GE(body, 0);
@@ -86,8 +75,9 @@ TEST(CollisionBoxes, TheMeshKeepsMassAndLookTheBoxesCollide) {
   EXPECT_GE(box_contacts, 3);
   EXPECT_NEAR(data->xpos[3 * body + 2], 0.0, 0.002);
   // Without boxes the mesh collides, as before.
-  scene.objects[0].descriptor.collision_boxes.clear();
-  const ModelPtr hull = LoadSceneModelWithMeshes(scene, {t.mesh}, MjcfDir());
+  GeneratedObject bare = t;
+  bare.descriptor.collision_boxes.clear();
+  const ModelPtr hull = testing::OneObjectModel(bare);
   const int hull_body = mj_name2id(hull.get(), mjOBJ_BODY, "obj_0");
   EXPECT_EQ(hull->body_geomnum[hull_body], 1);
   EXPECT_EQ(hull->geom_contype[hull->body_geomadr[hull_body]], 1);

@@ -20,6 +20,7 @@
 #include "twin/object_catalog.h"
 #include "twin/scene_mjcf.h"
 #include "twin/wide_object_set.h"
+#include "tests/twin/object_collision_helpers.h"
 
 namespace twinpick::twin {
 namespace {
@@ -100,15 +101,8 @@ Eigen::Isometry3d WallPinch(const TriangleMesh& mug) {
   for (const Eigen::Vector3d& v : mug.vertices_m)
     if (v.z() > 0.6 * rim_m && std::abs(v.x() - x_axis_m) < 0.3 * r_out_m)
       r_in_m = std::min(r_in_m, std::hypot(v.x() - x_axis_m, v.y()));
-  Eigen::Matrix3d R;
-  R.col(1) = Eigen::Vector3d::UnitY();
-  R.col(2) = -Eigen::Vector3d::UnitZ();
-  R.col(0) = R.col(1).cross(R.col(2));
-  Eigen::Isometry3d X_OH = Eigen::Isometry3d::Identity();
-  X_OH.linear() = R;
-  X_OH.translation() = Eigen::Vector3d(x_axis_m, -0.5 * (r_in_m + r_out_m), rim_m - 0.02);
   std::printf("[ mug ] wall %.1f-%.1f mm from the axis, rim %.1f mm\n", r_in_m * 1e3, r_out_m * 1e3, rim_m * 1e3);
-  return X_OH;
+  return testing::TopDownClosingAlongY(Eigen::Vector3d(x_axis_m, -0.5 * (r_in_m + r_out_m), rim_m - 0.02));
 }
 
 TEST(HollowPieces, AMugIsPinchedByItsWallOnlyWithItsPieces) {
@@ -132,12 +126,7 @@ TEST(HollowPieces, AMugIsPinchedByItsWallOnlyWithItsPieces) {
 TEST(HollowPieces, OnlyTheGripperMeetsThePiecesTheHullStillCarriesTheRest) {
   // A pieced mug at rest touches the table with its hull; its pieces collide with the gripper alone.
   const GeneratedObject mug = FirstOf("mug");
-  Scene scene;
-  SceneObject o;
-  o.descriptor = mug.descriptor;
-  o.p_WO_m = Eigen::Vector3d(0.5, 0.0, 0.0);
-  scene.objects.push_back(o);
-  const ModelPtr model = LoadSceneModelWithMeshes(scene, {mug.mesh}, MjcfDir());
+  const ModelPtr model = testing::OneObjectModel(mug);
   const mjModel& m = *model;
   const int body = mj_name2id(&m, mjOBJ_BODY, "obj_0");
   ASSERT_GT(m.body_geomnum[body], 1);

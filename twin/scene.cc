@@ -4,8 +4,8 @@
 #include <string>
 
 #include "twin/cell_model.h"
-#include "twin/hollow_pieces.h"
 #include "twin/cell_names.h"
+#include "twin/hollow_pieces.h"
 #include "twin/scene_mjcf.h"
 
 namespace twinpick::twin {
@@ -48,31 +48,34 @@ std::vector<TriangleMesh> LoadSceneMeshes(const Scene& scene) {
   return meshes;
 }
 
-// <mesh> with inline vertices (9 significant digits) and faces.
-std::string MeshAssetXml(const std::string& name, const TriangleMesh& mesh) {
-  std::string xml = "    <mesh name=\"" + name + "\" vertex=\"";
-  char buf[96];
-  for (size_t i = 0; i < mesh.vertices_m.size(); ++i) {
-    const auto& v = mesh.vertices_m[i];
-    std::snprintf(buf, sizeof(buf), "%s%.9g %.9g %.9g", i ? " " : "", v.x(), v.y(), v.z());
-    xml += buf;
-  }
-  xml += "\" face=\"";
-  for (size_t i = 0; i < mesh.faces.size(); ++i) {
-    const auto& f = mesh.faces[i];
-    std::snprintf(buf, sizeof(buf), "%s%d %d %d", i ? " " : "", f[0], f[1], f[2]);
-    xml += buf;
-  }
-  return xml + "\"/>\n";
-}
+namespace {
 
-// <mesh> of points only: MuJoCo makes it their convex hull.
-std::string PointMeshAssetXml(const std::string& name, const std::vector<Eigen::Vector3d>& points_m) {
-  std::string xml = "    <mesh name=\"" + name + "\" vertex=\"";
+// The vertex attribute's list: x y z per point, 9 significant digits.
+std::string VertexList(const std::vector<Eigen::Vector3d>& points_m) {
+  std::string list;
   char buf[96];
   for (size_t i = 0; i < points_m.size(); ++i) {
     const Eigen::Vector3d& v = points_m[i];
     std::snprintf(buf, sizeof(buf), "%s%.9g %.9g %.9g", i ? " " : "", v.x(), v.y(), v.z());
+    list += buf;
+  }
+  return list;
+}
+
+// <mesh> of points only: MuJoCo makes it their convex hull.
+std::string PointMeshAssetXml(const std::string& name, const std::vector<Eigen::Vector3d>& points_m) {
+  return "    <mesh name=\"" + name + "\" vertex=\"" + VertexList(points_m) + "\"/>\n";
+}
+
+}  // namespace
+
+// <mesh> with inline vertices and faces.
+std::string MeshAssetXml(const std::string& name, const TriangleMesh& mesh) {
+  std::string xml = "    <mesh name=\"" + name + "\" vertex=\"" + VertexList(mesh.vertices_m) + "\" face=\"";
+  char buf[96];
+  for (size_t i = 0; i < mesh.faces.size(); ++i) {
+    const auto& f = mesh.faces[i];
+    std::snprintf(buf, sizeof(buf), "%s%d %d %d", i ? " " : "", f[0], f[1], f[2]);
     xml += buf;
   }
   return xml + "\"/>\n";
@@ -89,7 +92,7 @@ std::string SceneToMjcfWithMeshes(const Scene& scene, const std::vector<Triangle
     const Eigen::Quaterniond& q = o.R_WO;
     const std::string friction = "friction=\"" + Num(o.descriptor.friction) + " 0.005 0.0001\" condim=\"4\"";
     const bool boxes = !o.descriptor.collision_boxes.empty();
-    // A hollow mesh (a mug, a bowl) collides as convex pieces, not as its hull (hollow_pieces.h).
+    // A hollow mesh (a mug, a bowl) meets the gripper as convex pieces, not as its hull (hollow_pieces.h).
     const HollowPieces hollow =
         boxes || o.descriptor.collide_as_hull ? HollowPieces{} : DecomposeHollowMesh(meshes_O.at(i));
     const bool pieced = !hollow.pieces_O_m.empty();

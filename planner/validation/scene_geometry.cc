@@ -20,7 +20,7 @@ SceneGeometry::SceneGeometry(const mjModel& m, const mjData& d, const twin::Cell
     o.box_lo_O.setConstant(std::numeric_limits<double>::infinity());
     o.box_hi_O.setConstant(-std::numeric_limits<double>::infinity());
     // Every drawn mesh geom: its compiled hull in the collision model and its vertices (a hollow
-    // object's collision pieces lie inside that hull: the check stays conservative).
+    // object's hull stands for its collision pieces: conservative, up to a voxel).
     for (int g = 0; g < m.ngeom; ++g) {
       if (m.geom_bodyid[g] != body || m.geom_type[g] != mjGEOM_MESH) continue;
       if (m.geom_group[g] == twin::names::kCollisionOnlyGroup) continue;

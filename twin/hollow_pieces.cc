@@ -11,7 +11,7 @@
 namespace twinpick::twin {
 namespace {
 
-// The solid as voxels: solid[(k * ny + j) * nx + i] for the voxel centred at origin + (i, j, k + 0.5) v.
+// The solid as voxels: solid[(k * ny + j) * nx + i] for the voxel centred at origin + (i + 0.5, j + 0.5, k + 0.5) v.
 struct VoxelGrid {
   Eigen::Vector3d origin_m = Eigen::Vector3d::Zero();
   double v_m = 0.0;
@@ -180,7 +180,8 @@ void Measure(PieceBuild& p, const BoxCounter& cavity) {
 }
 
 // Merges touching pieces while the merged box holds no cavity voxel that the two boxes did not
-// (a merge never bridges a cavity; fewer pieces, fewer contacts), largest merges first.
+// (a merge never bridges a cavity; fewer pieces, fewer contacts): the first such pair in the list's
+// order, then the scan starts again, until no pair merges.
 void MergePieces(std::vector<PieceBuild>& pieces, const BoxCounter& cavity) {
   for (PieceBuild& p : pieces) Measure(p, cavity);
   for (bool merged = true; merged;) {
@@ -240,7 +241,7 @@ HollowPieces DecomposeHollowMesh(const TriangleMesh& mesh, const HollowPieceOpti
   // Cell pieces, merged where that bridges no cavity; their corners in metres, each once.
   const int cell_voxels = std::max(1, static_cast<int>(std::lround(options.cell_m / g.v_m)));
   std::vector<PieceBuild> pieces = CellPieces(g, cell_voxels);
-  if (options.merge) MergePieces(pieces, BoxCounter(g, cavity));
+  MergePieces(pieces, BoxCounter(g, cavity));
   for (PieceBuild& p : pieces) {
     std::sort(p.corners.begin(), p.corners.end());
     p.corners.erase(std::unique(p.corners.begin(), p.corners.end()), p.corners.end());

@@ -26,7 +26,6 @@ struct HollowPieceOptions {
   double min_cavity_fraction = 0.10;   // cavity voxels / solid voxels above which the mesh is hollow
   double max_volume_error = 0.25;      // |voxel volume - mesh volume| / mesh volume: above, no pieces
   int max_voxels_per_axis = 300;       // larger meshes are not decomposed (no pieces)
-  bool merge = true;                   // merge touching cells where the merged box bridges no cavity
 };
 
 struct HollowPieces {

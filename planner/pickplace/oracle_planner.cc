@@ -136,7 +136,8 @@ OracleResult PlanOracle(const mjModel& m, const mjData& d, const twin::CellIndex
   int target_shape = -1;
   grasp::MeshW target_mesh;
   for (size_t i = 0; i < idx.object_bodies.size(); ++i) {
-    // MuJoCo's own compiled hull of the object's mesh geom (the twin collides with the same hull).
+    // MuJoCo's own compiled hull of the object's drawn mesh geom (the twin collides with the same
+    // hull; a hollow object's gripper contacts are its pieces, inside the hull up to a voxel).
     int shape = -1;
     for (int g = 0; g < m.ngeom; ++g)
       if (m.geom_bodyid[g] == idx.object_bodies[i] && m.geom_type[g] == mjGEOM_MESH &&

@@ -306,31 +306,27 @@ TEST(EvaluationConfig, ShardsAndFlagsAreChecked) {
   EXPECT_NE(d.Label().find("critic threshold 0.85"), std::string::npos) << d.Label();
   EXPECT_EQ(workflows::ConfigFromJson(d.GroupIdentity(), "test").critic_threshold, 0.85);
   EXPECT_FALSE(c.GroupIdentity().contains("critic_threshold"));
-  // The hand-region ablation likewise (and absent from the identity when off).
-  workflows::EvaluationConfig h = c;
-  h.planner = "diffusion";
-  h.no_hand_region_order = true;
-  EXPECT_NO_THROW(h.Validate());
-  EXPECT_NE(h.Command().find("--no-hand-region-order"), std::string::npos) << h.Command();
-  EXPECT_NE(h.Label().find("no hand-region order"), std::string::npos) << h.Label();
-  EXPECT_TRUE(workflows::ConfigFromJson(h.GroupIdentity(), "test").no_hand_region_order);
-  EXPECT_FALSE(c.GroupIdentity().contains("no_hand_region_order"));
-  workflows::EvaluationConfig po = c;
-  po.planner = "diffusion";
-  po.no_pad_overlap_order = true;
-  EXPECT_NO_THROW(po.Validate());
-  EXPECT_NE(po.Command().find("--no-pad-overlap-order"), std::string::npos) << po.Command();
-  EXPECT_NE(po.Label().find("no pad-overlap order"), std::string::npos) << po.Label();
-  EXPECT_TRUE(workflows::ConfigFromJson(po.GroupIdentity(), "test").no_pad_overlap_order);
-  EXPECT_FALSE(c.GroupIdentity().contains("no_pad_overlap_order"));
-  workflows::EvaluationConfig hd = c;
-  hd.planner = "diffusion";
-  hd.no_hand_region_defer = true;
-  EXPECT_NO_THROW(hd.Validate());
-  EXPECT_NE(hd.Command().find("--no-hand-region-defer"), std::string::npos) << hd.Command();
-  EXPECT_NE(hd.Label().find("no hand-region defer"), std::string::npos) << hd.Label();
-  EXPECT_TRUE(workflows::ConfigFromJson(hd.GroupIdentity(), "test").no_hand_region_defer);
-  EXPECT_FALSE(c.GroupIdentity().contains("no_hand_region_defer"));
+  // The hand-region ablations likewise: in the command, the label and the identity (absent when off).
+  struct Ablation {
+    bool workflows::EvaluationConfig::*field;
+    const char* flag;
+    const char* label;
+    const char* key;
+  };
+  const Ablation hand_region_ablations[] = {
+      {&workflows::EvaluationConfig::no_hand_region_order, "--no-hand-region-order", "no hand-region order", "no_hand_region_order"},
+      {&workflows::EvaluationConfig::no_pad_overlap_order, "--no-pad-overlap-order", "no pad-overlap order", "no_pad_overlap_order"},
+      {&workflows::EvaluationConfig::no_hand_region_defer, "--no-hand-region-defer", "no hand-region defer", "no_hand_region_defer"}};
+  for (const Ablation& a : hand_region_ablations) {
+    workflows::EvaluationConfig x = c;
+    x.planner = "diffusion";
+    x.*a.field = true;
+    EXPECT_NO_THROW(x.Validate()) << a.flag;
+    EXPECT_NE(x.Command().find(a.flag), std::string::npos) << x.Command();
+    EXPECT_NE(x.Label().find(a.label), std::string::npos) << x.Label();
+    EXPECT_TRUE(workflows::ConfigFromJson(x.GroupIdentity(), "test").*a.field) << a.flag;
+    EXPECT_FALSE(c.GroupIdentity().contains(a.key)) << a.key;
+  }
   // A baseline threshold is part of the command, the identity and the label, and survives the JSON.
   workflows::EvaluationConfig b = c;
   b.planner = "baseline";

@@ -10,6 +10,7 @@
 #include "twin/floating_hand_model.h"
 #include "common/input_error.h"
 #include "twin/object_catalog.h"
+#include "tests/twin/object_collision_helpers.h"
 
 namespace twinpick::twin {
 namespace {
@@ -42,14 +43,7 @@ BoxScene MakeBoxScene() {
 
 // Straight down, closing along y_W, TCP at (x, y, z).
 Eigen::Isometry3d DownGrasp(double x, double y, double z) {
-  Eigen::Matrix3d R;
-  R.col(1) = Eigen::Vector3d::UnitY();
-  R.col(2) = -Eigen::Vector3d::UnitZ();
-  R.col(0) = R.col(1).cross(R.col(2));
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = R;
-  X.translation() = Eigen::Vector3d(x, y, z);
-  return X;
+  return testing::TopDownClosingAlongY(Eigen::Vector3d(x, y, z));
 }
 
 TEST(FloatingHand, ModelTcpMatchesTheGripperFile) {

@@ -1,4 +1,4 @@
-// Hollow objects collide as convex pieces (twin/hollow_pieces.h): the wide set's mugs, cups,
+// Hollow objects meet the gripper as convex pieces (twin/hollow_pieces.h): the wide set's mugs, cups,
 // bowls and rings are pieced and its solid families are not; each piece lies on the solid; the
 // floating hand pinches a mug's wall with one pad inside it, which its convex hull forbids; the
 // pieces meet the gripper alone, the hull the rest of the world.
@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
-#include <set>
 
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
@@ -18,7 +17,6 @@
 #include "twin/mesh_build.h"
 #include "twin/mujoco_handles.h"
 #include "twin/object_catalog.h"
-#include "twin/scene_mjcf.h"
 #include "twin/wide_object_set.h"
 #include "tests/twin/object_collision_helpers.h"
 

@@ -40,6 +40,15 @@ void RegisterGraspEvalCommand(CLI::App& app, int& exit_code) {
                   "scenes (default: the shipped held-out set), e.g. assets/objects/wide/catalog.json");
   cmd->add_flag("--no-pose-critic", [config](std::int64_t) { config->pose_critic = false; },
                 "diffusion: mask by the voxel validness only, not by the weights' pose critic");
+  cmd->add_option("--quality-threshold", config->quality_threshold,
+                  "ff: the smoothed validness a grasp needs, in [0, 1] (below it for every voxel: no detection; VGN's 0.9 "
+                  "until 2026-12-21)")
+      ->capture_default_str();
+  cmd->add_option("--selection", config->selection,
+                  "diffusion: how the grasp is chosen among the masked samples: checked (the hand-region check, then an "
+                  "approach clear of the camera's points, then the pose critic), planner (the diffusion planner's "
+                  "hand-region order, then GRS) or grs (highest GRS); docs/grasp_eval.md")
+      ->capture_default_str();
   cmd->add_option("--mask-stats", config->mask_stats,
                   "diffusion: per scene, try this many unmasked top-bin samples in the floating hand and report the "
                   "masks' precision / recall, in [0, 64]")

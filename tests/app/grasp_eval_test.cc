@@ -166,6 +166,8 @@ TEST(GraspEvalCommand, BadFlagsExitTwo) {
       {"grasp-eval --detector diffusion --scenes 1 --samples 0 --untrained-seed 1 " + out, "--samples"},
       {"grasp-eval --scenes 1 " + out, "--detector"},
       {"grasp-eval --detector diffusion --scenes 1 --mask-stats 65 --untrained-seed 1 " + out, "--mask-stats"},
+      {"grasp-eval --detector diffusion --scenes 1 --selection best --untrained-seed 1 " + out, "--selection"},
+      {"grasp-eval --detector ff --scenes 1 --quality-threshold 1.5 --untrained-seed 1 " + out, "--quality-threshold"},
       {"grasp-eval --detector ff --scenes 1 --objects /nonexistent/objects --untrained-seed 1 " + out, "/nonexistent/objects"}};
   for (const auto& [args, flag] : cases) {
     const auto r = testing::RunTwinpick(args);
@@ -216,7 +218,7 @@ nlohmann::json CheckResults(const fs::path& out, int scenes) {
 TEST(GraspEvalCommand, OneSceneWithUntrainedNetworksBothDetectorsAndResume) {
   SKIP_WITHOUT_EGL();
   const fs::path dir = TempDir("grasp_eval_run");
-  // FF: the best grasp by quality (untrained heads rarely pass 0.9: no_detection is a valid outcome).
+  // FF: the best grasp by quality (untrained heads may pass no threshold: no_detection is a valid outcome).
   const std::string ff = "grasp-eval --detector ff --scenes 1 --seed 5 --untrained-seed 1 --out " + (dir / "ff").string();
   const auto r_ff = testing::RunTwinpick(ff);
   ASSERT_EQ(r_ff.exit_code, 0) << r_ff.output;
@@ -276,6 +278,13 @@ TEST(GraspEvalCommand, OwnObjectsAndMaskStatistics) {
   int lifted = 0, passed = 0;
   for (const auto& m : t["mask_samples"]) {
     EXPECT_EQ(m["critic"].get<double>(), -1.0);  // untrained networks hold no critic
+    // What the checks said about each tried sample, and the trial's outcome.
+    EXPECT_GE(m["hand_rank"].get<int>(), 0);
+    EXPECT_LE(m["hand_rank"].get<int>(), 4);
+    EXPECT_GE(m["region_points"].get<int>(), 0);
+    EXPECT_GE(m["sweep_points"].get<int>(), 0);
+    EXPECT_GE(m["scene_sweep_points"].get<int>(), 0);
+    EXPECT_EQ(m["success"].get<bool>(), m["outcome"] == "success") << m.dump();
     lifted += m["success"].get<bool>();
     passed += m["validness_pass"].get<bool>();
   }
@@ -287,6 +296,37 @@ TEST(GraspEvalCommand, OwnObjectsAndMaskStatistics) {
   std::ifstream md_in(dir / "diff" / "results.md");
   const std::string md((std::istreambuf_iterator<char>(md_in)), std::istreambuf_iterator<char>());
   EXPECT_NE(md.find("| pose critic |"), std::string::npos) << md;
+  // The default selection ran the hand-region check on the chosen pose.
+  if (t["has_grasp"].get<bool>()) {
+    EXPECT_GE(t["hand_rank"].get<int>(), 0) << t.dump();
+  }
+}
+
+TEST(GraspEvalSelection, RankThenClearApproachThenCriticOrGrs) {
+  auto survivor = [](int rank, bool clear, double critic, double grs_N) {
+    workflows::DiffusionChoice c;
+    c.found = true;
+    c.hand_rank = rank;
+    c.approach_clear = clear;
+    c.critic = critic;
+    c.grs_N = grs_N;
+    return c;
+  };
+  // The hand-region rank decides first, whatever the rest says.
+  EXPECT_TRUE(workflows::DiffusionSurvivorFirst(survivor(4, false, 0.1, 1.0), survivor(3, true, 0.9, 50.0), true));
+  EXPECT_FALSE(workflows::DiffusionSurvivorFirst(survivor(3, true, 0.9, 50.0), survivor(4, false, 0.1, 1.0), true));
+  // Same rank: a clear approach first.
+  EXPECT_TRUE(workflows::DiffusionSurvivorFirst(survivor(4, true, 0.1, 1.0), survivor(4, false, 0.9, 50.0), true));
+  // Same rank and clearance: the critic, or GRS without one.
+  EXPECT_TRUE(workflows::DiffusionSurvivorFirst(survivor(4, true, 0.9, 1.0), survivor(4, true, 0.5, 50.0), true));
+  EXPECT_FALSE(workflows::DiffusionSurvivorFirst(survivor(4, true, 0.9, 1.0), survivor(4, true, 0.5, 50.0), false));
+  // The GRS order (rank -1, never clear): GRS alone; a tie goes to neither.
+  EXPECT_TRUE(workflows::DiffusionSurvivorFirst(survivor(-1, false, -1, 40.0), survivor(-1, false, -1, 30.0), false));
+  EXPECT_FALSE(workflows::DiffusionSurvivorFirst(survivor(-1, false, -1, 30.0), survivor(-1, false, -1, 30.0), false));
+  EXPECT_EQ(workflows::DiffusionOrderByName("checked"), workflows::DiffusionOrder::kChecked);
+  EXPECT_EQ(workflows::DiffusionOrderByName("planner"), workflows::DiffusionOrder::kPlanner);
+  EXPECT_EQ(workflows::DiffusionOrderByName("grs"), workflows::DiffusionOrder::kGrs);
+  EXPECT_THROW(workflows::DiffusionOrderByName("best"), twinpick::InputError);
 }
 
 }  // namespace

@@ -15,6 +15,8 @@
 #include "workflows/validation/perception_frame.h"
 #include "planner/grasp/ff_detection.h"
 #include "planner/grasp/grasp_dataset.h"
+#include "planner/pickplace/hand_region.h"
+#include "planner/diffik/diffik.h"
 #include "twin/atomic_file.h"
 #include "twin/cell_model.h"
 #include "twin/cell_names.h"
@@ -55,6 +57,41 @@ Eigen::Isometry3d PoseFromJson(const nlohmann::json& j) {
                    .normalized()
                    .toRotationMatrix();
   return X;
+}
+
+// The diffusion planner's hand-region check of a grasp pose on the observed target cloud.
+planner::pickplace::HandRegionCheck SampleHandRegion(const Eigen::Isometry3d& X_WH,
+                                                     const std::vector<Eigen::Vector3d>& target_cloud_W_m) {
+  const double approach_back_m = planner::diffik::PickPlaceSpec{}.approach_back_m;
+  return planner::pickplace::CheckHandRegion(X_WH, planner::grasp::GripperGeometry{}, approach_back_m, target_cloud_W_m,
+                                             planner::pickplace::HandRegionLimits{});
+}
+
+// Every second pixel of the (hole-filled) depth image back-projected, kept inside the detector's
+// cube: the neighbours and the table as the camera sees them.
+std::vector<Eigen::Vector3d> SceneCloudInCube(const planner::perception::DepthImage& image,
+                                              const planner::learning::DetectorVolumes& volumes) {
+  std::vector<Eigen::Vector3d> cloud_W_m;
+  const Eigen::Vector3d lo = volumes.origin_W_m;
+  const Eigen::Vector3d hi = lo + Eigen::Vector3d::Constant(volumes.side * volumes.voxel_m);
+  for (int v = 0; v < image.height_px; v += 2) {
+    for (int u = 0; u < image.width_px; u += 2) {
+      const float d = image.depth_m[static_cast<std::size_t>(v) * image.width_px + u];
+      if (!(d > 0.0f)) continue;
+      const Eigen::Vector3d p_W = image.X_WC * Eigen::Vector3d((u - image.cx_px) * d / image.fx_px,
+                                                               (v - image.cy_px) * d / image.fy_px, d);
+      if ((p_W.array() >= lo.array()).all() && (p_W.array() < hi.array()).all()) cloud_W_m.push_back(p_W);
+    }
+  }
+  return cloud_W_m;
+}
+
+// Camera points inside the open hand's approach sweep (pickplace::OpenHandSweepPoints with the
+// hand-region check's inset).
+int SceneSweepPoints(const Eigen::Isometry3d& X_WH, const std::vector<Eigen::Vector3d>& scene_cloud_W_m) {
+  return planner::pickplace::OpenHandSweepPoints(X_WH, planner::grasp::GripperGeometry{},
+                                                 planner::diffik::PickPlaceSpec{}.approach_back_m,
+                                                 planner::pickplace::HandRegionLimits{}.sweep_inset_m, scene_cloud_W_m);
 }
 
 const char* OutcomeName(twin::FloatingTrialOutcome outcome) {
@@ -237,6 +274,7 @@ GraspTrialRecord RunScene(const GraspEvalConfig& config, const planner::learning
   if (config.detector == "ff") {
     planner::grasp::FfDetectionOptions ff;
     ff.order = planner::grasp::FfOrder::kQuality;
+    ff.quality_threshold = config.quality_threshold;
     const auto grasps = planner::grasp::DetectFfGrasps(volumes, ff);
     t.detections = static_cast<int>(grasps.size());
     if (!grasps.empty()) {
@@ -248,8 +286,13 @@ GraspTrialRecord RunScene(const GraspEvalConfig& config, const planner::learning
   } else {
     std::mt19937_64 rng(t.scene_seed * 0x9E3779B97F4A7C15ull + 1);
     const bool critic = config.pose_critic && nets.info().pose_critic;
+    DiffusionSelection selection;
+    selection.order = DiffusionOrderByName(config.selection);
+    selection.target_cloud_W_m = input.target_cloud_W_m;
+    selection.scene_cloud_W_m = SceneCloudInCube(
+        planner::perception::FillDepthHoles(ToDepthImage(frame), planner::perception::kPlannerFillDepthHolesPx), volumes);
     const DiffusionChoice c =
-        ChooseDiffusionGrasp(nets, volumes, config.samples, config.validness_mask, rng, critic ? 0.5 : -1.0);
+        ChooseDiffusionGrasp(nets, volumes, config.samples, config.validness_mask, rng, critic ? 0.5 : -1.0, selection);
     // --mask-stats: the first unmasked samples of the top bin, each tried in the floating hand.
     const int n_stats = std::min<int>(config.mask_stats, static_cast<int>(c.top_bin_poses.size()));
     if (n_stats > 0) {
@@ -259,15 +302,26 @@ GraspTrialRecord RunScene(const GraspEvalConfig& config, const planner::learning
         GraspTrialRecord::MaskSample m;
         const int idx = DetectorVoxelOf(volumes, tried[i].translation());
         m.validness_pass = idx >= 0 && At(volumes.validness, idx) >= config.validness_mask;
+        m.validness = idx >= 0 ? At(volumes.validness, idx) : -1.0;
+        m.grs_N = idx >= 0 ? At(volumes.grs_N, idx) : 0.0;
         m.critic = p.empty() ? -1.0 : p[i];
-        m.success = twin::RunFloatingGraspTrial(scene, scene.target_object, tried[i], mjcf_dir).outcome ==
-                    twin::FloatingTrialOutcome::kSuccess;
+        const planner::pickplace::HandRegionCheck h = SampleHandRegion(tried[i], input.target_cloud_W_m);
+        m.hand_rank = h.Rank();
+        m.pad_overlap_m = h.pad_overlap_m;
+        m.scene_sweep_points = SceneSweepPoints(tried[i], selection.scene_cloud_W_m);
+        m.sweep_points = h.sweep_points;
+        m.region_points = h.region_points;
+        const twin::FloatingTrialOutcome o = twin::RunFloatingGraspTrial(scene, scene.target_object, tried[i], mjcf_dir).outcome;
+        m.success = o == twin::FloatingTrialOutcome::kSuccess;
+        m.outcome = OutcomeName(o);
         t.mask_samples.push_back(m);
       }
     }
     t.samples_drawn = c.samples_drawn;
     t.samples_in_mask = c.samples_in_mask;
     t.grs_bin = c.grs_bin;
+    t.hand_rank = c.hand_rank;
+    t.approach_clear = c.approach_clear;
     if (c.found) {
       t.has_grasp = true;
       t.X_WH = c.X_WH;
@@ -304,6 +358,9 @@ void GraspEvalConfig::Validate() const {
     throw twinpick::InputError("--shard", "shard", std::to_string(shard_index) + "/" + std::to_string(shard_count) +
                                                        ": needs 0 <= i < N <= 1000");
   render::DepthNoiseByName(depth_noise);
+  if (!(quality_threshold >= 0.0 && quality_threshold <= 1.0))
+    throw twinpick::InputError("--quality-threshold", "quality_threshold", std::to_string(quality_threshold) + " outside [0, 1]");
+  DiffusionOrderByName(selection);
   if (samples < 1 || samples > 4096) throw twinpick::InputError("--samples", "samples", std::to_string(samples) + " outside [1, 4096]");
   if (mask_stats < 0 || mask_stats > 64)
     throw twinpick::InputError("--mask-stats", "mask_stats", std::to_string(mask_stats) + " outside [0, 64]");
@@ -350,6 +407,8 @@ GraspEvalConfig GraspEvalConfigFromJson(const nlohmann::json& j, const std::stri
     c.objects = j.at("objects").get<std::string>();
     c.pose_critic = j.at("pose_critic").get<bool>();
     c.mask_stats = j.at("mask_stats").get<int>();
+    c.selection = j.value("selection", std::string("grs"));
+    c.quality_threshold = j.value("quality_threshold", 0.9);  // results written before the option used 0.9  // results written before the option chose by GRS
     try {
       ParseShardText(j.value("shard", std::string("0/1")), &c.shard_index, &c.shard_count);
     } catch (const twinpick::InputError& e) {
@@ -373,6 +432,8 @@ nlohmann::json GraspEvalConfig::GroupIdentity() const {
           {"objects", objects},
           {"pose_critic", pose_critic},
           {"mask_stats", mask_stats},
+          {"selection", selection},
+          {"quality_threshold", quality_threshold},
           {"scenario", kScenario},
           {"object_set", "eval"}};
 }
@@ -389,6 +450,9 @@ std::string GraspEvalConfig::Command() const {
   if (depth_noise != "kinect") c << " --depth-noise " << depth_noise;
   if (!objects.empty()) c << " --objects " << objects;
   if (!pose_critic) c << " --no-pose-critic";
+  if (detector == "diffusion" && selection != GraspEvalConfig{}.selection) c << " --selection " << selection;
+  if (detector == "ff" && quality_threshold != GraspEvalConfig{}.quality_threshold)
+    c << " --quality-threshold " << quality_threshold;
   if (mask_stats > 0) c << " --mask-stats " << mask_stats;
   if (shard_count > 1) c << " --shard " << shard_index << "/" << shard_count;
   if (!out_dir.empty()) c << " --out " << out_dir;
@@ -397,7 +461,11 @@ std::string GraspEvalConfig::Command() const {
 
 nlohmann::json MaskSamplesJson(const std::vector<GraspTrialRecord::MaskSample>& samples) {
   nlohmann::json a = nlohmann::json::array();
-  for (const auto& m : samples) a.push_back({{"validness_pass", m.validness_pass}, {"critic", m.critic}, {"success", m.success}});
+  for (const auto& m : samples)
+    a.push_back({{"validness_pass", m.validness_pass}, {"critic", m.critic}, {"success", m.success}, {"outcome", m.outcome},
+                 {"validness", m.validness}, {"grs_N", m.grs_N}, {"hand_rank", m.hand_rank},
+                 {"pad_overlap_m", m.pad_overlap_m}, {"sweep_points", m.sweep_points},
+                 {"region_points", m.region_points}, {"scene_sweep_points", m.scene_sweep_points}});
   return a;
 }
 
@@ -416,6 +484,8 @@ nlohmann::json ToJson(const GraspTrialRecord& t) {
           {"predicted_grs_N", t.predicted_grs_N},
           {"detections", t.detections},
           {"grs_bin", t.grs_bin},
+          {"hand_rank", t.hand_rank},
+          {"approach_clear", t.approach_clear},
           {"samples_drawn", t.samples_drawn},
           {"samples_in_mask", t.samples_in_mask},
           {"mask_samples", MaskSamplesJson(t.mask_samples)},
@@ -439,10 +509,25 @@ GraspTrialRecord GraspTrialFromJson(const nlohmann::json& j) {
   t.predicted_grs_N = j.at("predicted_grs_N").get<double>();
   t.detections = j.at("detections").get<int>();
   t.grs_bin = j.at("grs_bin").get<int>();
+  t.hand_rank = j.value("hand_rank", -1);
+  t.approach_clear = j.value("approach_clear", false);
   t.samples_drawn = j.at("samples_drawn").get<int>();
   t.samples_in_mask = j.at("samples_in_mask").get<int>();
-  for (const auto& m : j.value("mask_samples", nlohmann::json::array()))
-    t.mask_samples.push_back({m.at("validness_pass").get<bool>(), m.at("critic").get<double>(), m.at("success").get<bool>()});
+  for (const auto& m : j.value("mask_samples", nlohmann::json::array())) {
+    GraspTrialRecord::MaskSample s;
+    s.validness_pass = m.at("validness_pass").get<bool>();
+    s.critic = m.at("critic").get<double>();
+    s.success = m.at("success").get<bool>();
+    s.outcome = m.value("outcome", std::string());
+    s.validness = m.value("validness", -1.0);
+    s.grs_N = m.value("grs_N", 0.0);
+    s.hand_rank = m.value("hand_rank", -1);
+    s.pad_overlap_m = m.value("pad_overlap_m", -1.0);
+    s.sweep_points = m.value("sweep_points", -1);
+    s.region_points = m.value("region_points", -1);
+    s.scene_sweep_points = m.value("scene_sweep_points", -1);
+    t.mask_samples.push_back(s);
+  }
   const auto& time = j.at("time_s");
   t.scene_s = time.at("scene").get<double>();
   t.perception_s = time.at("perception").get<double>();
@@ -514,32 +599,68 @@ int DetectorVoxelOf(const planner::learning::DetectorVolumes& volumes, const Eig
   return (i * volumes.side + j) * volumes.side + k;
 }
 
+DiffusionOrder DiffusionOrderByName(const std::string& name) {
+  if (name == "grs") return DiffusionOrder::kGrs;
+  if (name == "planner") return DiffusionOrder::kPlanner;
+  if (name == "checked") return DiffusionOrder::kChecked;
+  throw twinpick::InputError("--selection", "selection", "'" + name + "' is not one of: checked, planner, grs");
+}
+
+bool DiffusionSurvivorFirst(const DiffusionChoice& a, const DiffusionChoice& b, bool by_critic) {
+  if (a.hand_rank != b.hand_rank) return a.hand_rank > b.hand_rank;
+  if (a.approach_clear != b.approach_clear) return a.approach_clear;
+  return by_critic ? a.critic > b.critic : a.grs_N > b.grs_N;
+}
+
 DiffusionChoice ChooseDiffusionGrasp(const planner::learning::GraspNetworks& nets,
                                      const planner::learning::DetectorVolumes& volumes, int samples,
-                                     double validness_mask, std::mt19937_64& rng, double critic_threshold) {
-  DiffusionChoice choice;
-  // Highest bin first; a lower bin only when nothing of the higher one survives the mask.
+                                     double validness_mask, std::mt19937_64& rng, double critic_threshold,
+                                     const DiffusionSelection& selection) {
+  const bool hand_region = selection.order != DiffusionOrder::kGrs;
+  const bool checked = selection.order == DiffusionOrder::kChecked;
+  const bool by_critic = checked && nets.info().pose_critic;
+  DiffusionChoice choice, waiting;
   for (int bin = planner::grasp::kNumGrsBins - 1; bin >= 0 && !choice.found; --bin) {
     const std::vector<Eigen::Isometry3d> poses = planner::learning::SampleGraspPoses(nets, volumes, samples, bin, rng);
     if (bin == planner::grasp::kNumGrsBins - 1) choice.top_bin_poses = poses;
     choice.samples_drawn += static_cast<int>(poses.size());
-    const std::vector<float> critic =
-        critic_threshold >= 0.0 ? nets.PoseValidness(volumes, poses) : std::vector<float>(poses.size(), 1.0f);
+    const bool critic_known = nets.info().pose_critic && (critic_threshold >= 0.0 || by_critic);
+    const std::vector<float> critic = critic_known ? nets.PoseValidness(volumes, poses) : std::vector<float>(poses.size(), -1.0f);
+    // The bin's best survivor of the masks.
+    DiffusionChoice best;
     for (size_t i = 0; i < poses.size(); ++i) {
       const Eigen::Isometry3d& X_WH = poses[i];
       const int idx = DetectorVoxelOf(volumes, X_WH.translation());
       if (idx < 0 || !(At(volumes.validness, idx) >= validness_mask)) continue;
       if (critic_threshold >= 0.0 && critic[i] < critic_threshold) continue;
       ++choice.samples_in_mask;
-      const double grs_N = At(volumes.grs_N, idx);
-      if (!choice.found || grs_N > choice.grs_N) {
-        choice.found = true;
-        choice.X_WH = X_WH;
-        choice.grs_bin = bin;
-        choice.validness = At(volumes.validness, idx);
-        choice.grs_N = grs_N;
-      }
+      DiffusionChoice c;
+      c.found = true;
+      c.X_WH = X_WH;
+      c.grs_bin = bin;
+      c.validness = At(volumes.validness, idx);
+      c.grs_N = At(volumes.grs_N, idx);
+      c.critic = critic[i];
+      if (hand_region) c.hand_rank = SampleHandRegion(X_WH, selection.target_cloud_W_m).Rank();
+      if (checked) c.approach_clear = SceneSweepPoints(X_WH, selection.scene_cloud_W_m) == 0;
+      if (!best.found || DiffusionSurvivorFirst(c, best, by_critic)) best = c;
     }
+    if (!best.found) continue;
+    // The planner's deferral: a best survivor that fails the hand-region check waits.
+    if (hand_region && best.hand_rank <= 0) {
+      if (!waiting.found) waiting = best;
+      continue;
+    }
+    best.samples_drawn = choice.samples_drawn;
+    best.samples_in_mask = choice.samples_in_mask;
+    best.top_bin_poses = std::move(choice.top_bin_poses);
+    choice = std::move(best);
+  }
+  if (!choice.found && waiting.found) {
+    waiting.samples_drawn = choice.samples_drawn;
+    waiting.samples_in_mask = choice.samples_in_mask;
+    waiting.top_bin_poses = std::move(choice.top_bin_poses);
+    choice = std::move(waiting);
   }
   return choice;
 }

@@ -33,6 +33,9 @@ struct GraspEvalConfig {
   std::string depth_noise = "kinect";  // cam_pick's noise model (issue 10): none, kinect, d435
   std::string objects;              // --objects: catalog JSON or mesh folder ("" = the shipped catalog); its eval list
   bool pose_critic = true;          // diffusion: also mask by the weights' pose critic (when they hold one)
+  double quality_threshold = 0.5;   // ff: a grasp's smoothed validness needs at least this, in [0, 1]
+                                    // (0.9, VGN's, until 2026-12-21: docs/grasp_eval.md)
+  std::string selection = "checked";  // diffusion: "checked", "planner" or "grs" (DiffusionOrder)
   int mask_stats = 0;               // diffusion: per scene, try this many unmasked top-bin samples in the floating
                                     // hand to measure the masks' precision / recall, in [0, 64]
   int shard_index = 0;              // this run does the scenes k with k % shard_count == shard_index
@@ -67,6 +70,8 @@ struct GraspTrialRecord {
   double predicted_grs_N = 0.0;
   int detections = 0;               // ff: grasps after threshold + NMS
   int grs_bin = -1;                 // diffusion: the bin the chosen sample came from
+  int hand_rank = -1;               // diffusion (checked, planner): the chosen pose's hand-region rank
+  bool approach_clear = false;      // diffusion (checked): its open-hand approach meets no camera point
   int samples_drawn = 0;            // diffusion: over every bin tried
   int samples_in_mask = 0;          // diffusion: samples whose TCP voxel passed the validness mask
   // --mask-stats: unmasked samples tried in the floating hand, with what each mask said.
@@ -74,6 +79,14 @@ struct GraspTrialRecord {
     bool validness_pass = false;    // TCP voxel validness >= --validness-mask
     double critic = -1.0;           // pose critic probability (-1: no critic)
     bool success = false;           // the floating-hand trial lifted the target
+    std::string outcome;            // the floating trial's outcome ("" in records written before it)
+    double validness = -1.0;        // TCP voxel validness (-1: outside the volume)
+    double grs_N = 0.0;             // predicted GRS at the TCP voxel
+    int hand_rank = -1;             // the planner's hand-region rank (pickplace::HandRegionCheck::Rank)
+    double pad_overlap_m = -1.0;    // hand-region check: how far the target reaches into the pads
+    int region_points = -1;         // hand-region check: target points between the open pads
+    int sweep_points = -1;          // hand-region check: target points in the open hand's approach sweep
+    int scene_sweep_points = -1;    // the same sweep against every camera point in the cube (neighbours, table)
   };
   std::vector<MaskSample> mask_samples;
   // Wall time per stage [s].
@@ -118,12 +131,38 @@ struct DiffusionChoice {
   int samples_in_mask = 0;
   double validness = 0.0;
   double grs_N = 0.0;
+  int hand_rank = -1;                            // the winner's hand-region rank (-1: kGrs)
+  bool approach_clear = false;                   // kChecked: the winner's open-hand approach meets no camera point
+  double critic = -1.0;                          // the winner's pose-critic probability (-1: none)
   std::vector<Eigen::Isometry3d> top_bin_poses;  // every sample of the highest bin, unmasked
 };
+// How the grasp is chosen among the samples that pass the masks (--selection).
+enum class DiffusionOrder {
+  kGrs,      // "grs": the highest predicted GRS at the TCP voxel (the selection before issue 12's checks)
+  kPlanner,  // "planner": the diffusion planner's order: hand-region rank on the observed target
+             // cloud (pickplace::CheckHandRegion), then GRS
+  kChecked,  // "checked" (default): hand-region rank, then an open-hand approach clear of every
+             // camera point in the cube (the floating hand's stand-in for the planner's collision
+             // rows), then the pose critic's probability (GRS when the weights hold no critic)
+};
+DiffusionOrder DiffusionOrderByName(const std::string& name);  // throws InputError("--selection", ...)
+struct DiffusionSelection {
+  DiffusionOrder order = DiffusionOrder::kGrs;
+  std::vector<Eigen::Vector3d> target_cloud_W_m;  // kPlanner, kChecked: the target's observed points
+  std::vector<Eigen::Vector3d> scene_cloud_W_m;   // kChecked: every observed point in the cube
+};
+// Whether survivor a goes before b within a bin: higher hand-region rank, then a clear approach,
+// then the higher critic probability (by_critic) or the higher GRS. (kGrs leaves rank -1 and
+// clear false on every survivor, so GRS alone decides.)
+bool DiffusionSurvivorFirst(const DiffusionChoice& a, const DiffusionChoice& b, bool by_critic);
 // critic_threshold < 0: no pose critic; else a sample also needs the critic's probability >= it.
+// Highest GRS bin first. kGrs: a lower bin only when no sample of the higher one passes the masks.
+// kPlanner, kChecked: as the planner (docs/pickplace.md), a bin whose best survivor fails the
+// hand-region check waits for the lower bins, and after the last bin the first waiting one wins.
 DiffusionChoice ChooseDiffusionGrasp(const planner::learning::GraspNetworks& nets,
                                      const planner::learning::DetectorVolumes& volumes, int samples,
-                                     double validness_mask, std::mt19937_64& rng, double critic_threshold = -1.0);
+                                     double validness_mask, std::mt19937_64& rng, double critic_threshold = -1.0,
+                                     const DiffusionSelection& selection = {});
 
 // results.json (schema twinpick.grasp_eval: config, provenance, networks, summary, trials) and
 // results.md into out_dir, atomically. networks: what ran (label, weights, training info).

@@ -407,8 +407,9 @@ GraspEvalConfig GraspEvalConfigFromJson(const nlohmann::json& j, const std::stri
     c.objects = j.at("objects").get<std::string>();
     c.pose_critic = j.at("pose_critic").get<bool>();
     c.mask_stats = j.at("mask_stats").get<int>();
+    // Results written before these options chose by GRS and used VGN's 0.9.
     c.selection = j.value("selection", std::string("grs"));
-    c.quality_threshold = j.value("quality_threshold", 0.9);  // results written before the option used 0.9  // results written before the option chose by GRS
+    c.quality_threshold = j.value("quality_threshold", 0.9);
     try {
       ParseShardText(j.value("shard", std::string("0/1")), &c.shard_index, &c.shard_count);
     } catch (const twinpick::InputError& e) {

@@ -67,7 +67,7 @@ class ValidationHook {
   void Attach(PerceivedTwin twin, const PlanValidationOptions& options, std::ostream& log,
               planner::pickplace::PickPlaceRequest* request) {
     twin_ = std::make_unique<PerceivedTwin>(std::move(twin));
-    validator_ = std::make_unique<CandidateValidator>(CandidateValidator{options, *twin_, log});
+    validator_ = std::make_unique<CandidateValidator>(CandidateValidator{options, *twin_, log, 0, std::string()});
     request->accept_plan = [this](const twinpick::JointTrajectory& plan, std::string* why) { return (*validator_)(plan, why); };
   }
   // meta.validation ("" when no validator was attached).

@@ -47,8 +47,6 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
                 "ablation (diffusion): survivors not ordered by the hand-region check (docs/pickplace.md)");
   cmd->add_flag("--no-pad-overlap-order", config->no_pad_overlap_order,
                 "ablation (diffusion): the hand-region order ignores how far the target reaches into the pads");
-  cmd->add_flag("--no-critic-order", config->no_critic_order,
-                "ablation (diffusion): within a hand-region rank the survivors keep the GRS order, not the pose critic's");
   cmd->add_flag("--no-hand-region-defer", config->no_hand_region_defer,
                 "ablation (diffusion): a bin tries its survivors that failed the hand-region check before the next bin");
   cmd->add_option("--weights", config->weights, "network weights file (diffusion / baseline), e.g. the detector-free model");

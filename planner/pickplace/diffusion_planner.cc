@@ -281,19 +281,13 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
     // The hand-region check on the observed target cloud: survivors whose open hand has the
     // target between its pads and does not run into it on the approach go first; of them, those
     // the target reaches deep into the pads before the others, and within each those whose pads
-    // meet an outline square enough to the closing axis (within each rank the pose critic's
-    // order, GRS on ties and without a critic).
+    // meet an outline square enough to the closing axis (GRS order within each rank).
     const double approach_back_m = diffik::PickPlaceSpec{}.approach_back_m;  // the specs above keep it
     for (Survivor& v : survivors) {
       v.candidate.hand_region = CheckHandRegion(v.candidate.X_WH_pick, o.gripper, approach_back_m,
                                                 perception.target_cloud_W_m, o.hand_region);
       if (!o.ablations.pad_overlap_order) v.candidate.hand_region.deep = false;
     }
-    // Within a rank, the pose critic's probability first (when the critic ran), GRS on ties.
-    if (o.ablations.critic_order && use_critic)
-      std::stable_sort(survivors.begin(), survivors.end(), [](const Survivor& a, const Survivor& b) {
-        return a.candidate.pose_validness > b.candidate.pose_validness;
-      });
     if (o.ablations.hand_region_order)
       std::stable_sort(survivors.begin(), survivors.end(), [](const Survivor& a, const Survivor& b) {
         return a.candidate.hand_region.Rank() > b.candidate.hand_region.Rank();

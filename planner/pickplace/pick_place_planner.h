@@ -59,7 +59,6 @@ struct PlannerAblations {
   bool hand_region_order = true; // diffusion; false: survivors are not ordered by the hand-region check
   bool pad_overlap_order = true; // diffusion; false: the hand-region order ignores the pad overlap
   bool hand_region_defer = true; // diffusion; false: a bin tries its survivors that failed the hand-region check before the next bin runs
-  bool critic_order = true;      // diffusion; false: within a hand-region rank the survivors keep the GRS order instead of the pose critic's
 };
 
 struct PlannerOptions {

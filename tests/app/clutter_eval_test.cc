@@ -276,7 +276,6 @@ TEST(EvaluationConfig, ShardsAndFlagsAreChecked) {
       {[](workflows::EvaluationConfig& x) { x.no_hand_region_order = true; }, "--no-hand-region-order"},
       {[](workflows::EvaluationConfig& x) { x.no_pad_overlap_order = true; }, "--no-pad-overlap-order"},
       {[](workflows::EvaluationConfig& x) { x.no_hand_region_defer = true; }, "--no-hand-region-defer"},
-      {[](workflows::EvaluationConfig& x) { x.no_critic_order = true; }, "--no-critic-order"},
       {[](workflows::EvaluationConfig& x) { x.weights = "/nonexistent.pt"; }, "--weights"},
       {[](workflows::EvaluationConfig& x) { x.catalog = "/nonexistent_catalog.json"; }, "--objects"},
       {[](workflows::EvaluationConfig& x) { x.ff_threshold = 0.7; }, "--ff-threshold"},  // baseline only
@@ -317,8 +316,7 @@ TEST(EvaluationConfig, ShardsAndFlagsAreChecked) {
   const Ablation hand_region_ablations[] = {
       {&workflows::EvaluationConfig::no_hand_region_order, "--no-hand-region-order", "no hand-region order", "no_hand_region_order"},
       {&workflows::EvaluationConfig::no_pad_overlap_order, "--no-pad-overlap-order", "no pad-overlap order", "no_pad_overlap_order"},
-      {&workflows::EvaluationConfig::no_hand_region_defer, "--no-hand-region-defer", "no hand-region defer", "no_hand_region_defer"},
-      {&workflows::EvaluationConfig::no_critic_order, "--no-critic-order", "no critic order", "no_critic_order"}};
+      {&workflows::EvaluationConfig::no_hand_region_defer, "--no-hand-region-defer", "no hand-region defer", "no_hand_region_defer"}};
   for (const Ablation& a : hand_region_ablations) {
     workflows::EvaluationConfig x = c;
     x.planner = "diffusion";

@@ -104,7 +104,6 @@ PlanSceneOptions EvalPlanOptions(const EvaluationConfig& config) {
   options.planner.ablations.hand_region_order = !config.no_hand_region_order;
   options.planner.ablations.pad_overlap_order = !config.no_pad_overlap_order;
   options.planner.ablations.hand_region_defer = !config.no_hand_region_defer;
-  options.planner.ablations.critic_order = !config.no_critic_order;
   if (config.ff_threshold >= 0.0) options.planner.ff_quality_threshold = config.ff_threshold;
   if (config.critic_threshold >= 0.0) options.planner.critic_threshold = config.critic_threshold;
   options.sensors.depth_noise = config.depth_noise;
@@ -174,7 +173,7 @@ void EvaluationConfig::Validate() const {
   const std::pair<bool, const char*> ablations[] = {
       {no_grs_sort, "--no-grs-sort"}, {no_valid_mask, "--no-valid-mask"}, {no_pose_critic, "--no-pose-critic"}, {no_bin_conditioning, "--no-bin-conditioning"},
       {no_hand_region_order, "--no-hand-region-order"}, {no_pad_overlap_order, "--no-pad-overlap-order"},
-      {no_hand_region_defer, "--no-hand-region-defer"}, {no_critic_order, "--no-critic-order"}};
+      {no_hand_region_defer, "--no-hand-region-defer"}};
   for (const auto& [on, flag] : ablations)
     if (on && planner != "diffusion")
       throw twinpick::InputError(flag, "planner", "is an ablation of --planner diffusion only (got " + planner + ")");
@@ -222,7 +221,6 @@ nlohmann::json EvaluationConfig::GroupIdentity() const {
   if (no_hand_region_order) j["no_hand_region_order"] = true;
   if (no_pad_overlap_order) j["no_pad_overlap_order"] = true;
   if (no_hand_region_defer) j["no_hand_region_defer"] = true;
-  if (no_critic_order) j["no_critic_order"] = true;
   if (!catalog.empty()) j["catalog"] = catalog;
   if (ff_threshold >= 0.0) j["ff_threshold"] = ff_threshold;
   if (critic_threshold >= 0.0) j["critic_threshold"] = critic_threshold;
@@ -260,7 +258,6 @@ std::string EvaluationConfig::Label() const {
   if (no_hand_region_order) s += ", no hand-region order";
   if (no_pad_overlap_order) s += ", no pad-overlap order";
   if (no_hand_region_defer) s += ", no hand-region defer";
-  if (no_critic_order) s += ", no critic order";
   if (ff_threshold >= 0.0) s += ", FF threshold " + ThresholdText(ff_threshold);
   if (critic_threshold >= 0.0) s += ", critic threshold " + ThresholdText(critic_threshold);
   if (!weights.empty()) s += ", weights " + fs::path(weights).filename().string();
@@ -290,7 +287,6 @@ std::string EvaluationConfig::Command() const {
   if (no_hand_region_order) c << " --no-hand-region-order";
   if (no_pad_overlap_order) c << " --no-pad-overlap-order";
   if (no_hand_region_defer) c << " --no-hand-region-defer";
-  if (no_critic_order) c << " --no-critic-order";
   if (!weights.empty()) c << " --weights " << weights;
   if (preplace_refine) c << " --preplace-refine";
   if (!depth_noise.empty() && depth_noise != "kinect") c << " --depth-noise " << depth_noise;
@@ -320,7 +316,6 @@ EvaluationConfig ConfigFromJson(const nlohmann::json& j, const std::string& sour
     c.no_hand_region_order = j.value("no_hand_region_order", false);
     c.no_pad_overlap_order = j.value("no_pad_overlap_order", false);
     c.no_hand_region_defer = j.value("no_hand_region_defer", false);
-    c.no_critic_order = j.value("no_critic_order", false);
     c.weights = j.at("weights").get<std::string>();
     c.preplace_refine = j.at("preplace_refine").get<bool>();
     // Results from before issue 10 planned against the ground-truth world and name no sensors:

@@ -35,7 +35,6 @@ struct EvaluationConfig {
   bool no_hand_region_order = false;  // ablation (diffusion): survivors not ordered by the hand-region check
   bool no_pad_overlap_order = false;  // ablation (diffusion): the hand-region order ignores the pad overlap
   bool no_hand_region_defer = false;  // ablation (diffusion): failed-check survivors are tried before the next bin
-  bool no_critic_order = false;       // ablation (diffusion): within a hand-region rank, GRS order instead of the critic's
   std::string weights;            // "" = the planner's default weights
   bool preplace_refine = false;   // re-estimate the in-hand pose at the rack camera before placing
   // What the perception planners' sensors do (issue 10; the oracle plans from ground truth and

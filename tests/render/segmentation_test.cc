@@ -128,7 +128,9 @@ TEST_F(SegmentationTest, LabelsMatchObjectsAtKnownPlaces) {
 
 TEST_F(SegmentationTest, RenderAllAgreesWithSinglePasses) {
   SKIP_WITHOUT_EGL();
-  OffscreenRenderer renderer(*model_, 320, 240, RendererOptions{4, false, false, false});
+  RendererOptions options;
+  options.msaa_samples = 4;
+  OffscreenRenderer renderer(*model_, 320, 240, options);
   const CameraView view = CameraView::Fixed(*model_, "top");
   const RenderedImages all = renderer.RenderAll(*data_, view);
   const cv::Mat labels = renderer.RenderSegmentation(*data_, view);

@@ -141,7 +141,9 @@ TEST(HollowPieces, OnlyTheGripperMeetsThePiecesTheHullStillCarriesTheRest) {
   for (int i = 0; i < data->ncon; ++i) {
     const mjContact& c = data->contact[i];
     const bool mine = m.geom_bodyid[c.geom1] == body || m.geom_bodyid[c.geom2] == body;
-    if (mine) EXPECT_TRUE(c.geom1 == mesh || c.geom2 == mesh) << "a piece touched geom " << c.geom1 << "/" << c.geom2;
+    if (mine) {
+      EXPECT_TRUE(c.geom1 == mesh || c.geom2 == mesh) << "a piece touched geom " << c.geom1 << "/" << c.geom2;
+    }
     hull_contacts += mine;
   }
   EXPECT_GE(hull_contacts, 3);

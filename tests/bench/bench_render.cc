@@ -55,7 +55,9 @@ BENCHMARK(BM_RenderRgbOverview)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_RenderRgbOverviewMsaa4(benchmark::State& state) {
   Cell& cell = SharedCell();
-  OffscreenRenderer renderer(*cell.model, 640, 480, RendererOptions{4, false, false, false});
+  RendererOptions options;
+  options.msaa_samples = 4;
+  OffscreenRenderer renderer(*cell.model, 640, 480, options);
   const CameraView view = CameraView::Fixed(*cell.model, twin::names::kOverviewCamera);
   for (auto _ : state) benchmark::DoNotOptimize(renderer.RenderRgb(*cell.data, view).data);
 }

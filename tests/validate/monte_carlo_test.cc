@@ -100,8 +100,11 @@ TEST(MonteCarloInfluence, FindsThePerturbationTheFailuresGoWith) {
   EXPECT_NEAR(influences.front().threshold, 3.0, 0.2);
   EXPECT_TRUE(influences.front().significant);
   // Nothing else explains it.
-  for (size_t i = 1; i < influences.size(); ++i)
-    if (influences[i].feature.find("displaced") == std::string::npos) EXPECT_FALSE(influences[i].significant) << influences[i].sentence;
+  for (size_t i = 1; i < influences.size(); ++i) {
+    if (influences[i].feature.find("displaced") == std::string::npos) {
+      EXPECT_FALSE(influences[i].significant) << influences[i].sentence;
+    }
+  }
 }
 
 // The oracle's plan for scene A, with the target displaced by `shift` from where the plan expects it.

@@ -111,8 +111,7 @@ DepthWorld BuildDepthWorld(const std::vector<DepthImage>& frames, std::uint16_t 
         const std::size_t i = static_cast<std::size_t>(v) * image.width_px + u;
         const double z = image.depth_m[i];
         if (!(z > 0.0)) continue;  // no return: neighbours' shadows cover small holes
-        const Eigen::Vector3d p_W = image.X_WC * Eigen::Vector3d((u - image.cx_px) * z / image.fx_px,
-                                                                 (v - image.cy_px) * z / image.fy_px, z);
+        const Eigen::Vector3d p_W = PointAtPixelW(image, u, v, z);
         if (p_W.z() < z_floor) continue;  // the table
         if ((p_W.array() < options.region_min_W_m.array()).any() || (p_W.array() > options.region_max_W_m.array()).any())
           continue;

@@ -33,6 +33,11 @@ struct DepthImage {
   bool IsValid(std::string* why) const;  // sizes agree, focal lengths > 0, depths finite and >= 0
 };
 
+// The world point seen at pixel (u, v) with depth z_m along z_C (the pinhole back-projection).
+inline Eigen::Vector3d PointAtPixelW(const DepthImage& image, int u, int v, double z_m) {
+  return image.X_WC * Eigen::Vector3d((u - image.cx_px) * z_m / image.fx_px, (v - image.cy_px) * z_m / image.fy_px, z_m);
+}
+
 struct TsdfOptions {
   int side = kTsdfSide;
   double voxel_m = kTsdfVoxel_m;

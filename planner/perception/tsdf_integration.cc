@@ -109,8 +109,7 @@ PerceptionInput BuildPerceptionInput(const DepthImage& image, int target_index, 
       const std::size_t pixel = static_cast<std::size_t>(v) * image.width_px + u;
       const float d = image.depth_m[pixel];
       if (image.mask[pixel] != label || !(d > 0.0f)) continue;
-      const Eigen::Vector3d p_C((u - image.cx_px) * d / image.fx_px, (v - image.cy_px) * d / image.fy_px, d);
-      input.target_cloud_W_m.push_back(image.X_WC * p_C);
+      input.target_cloud_W_m.push_back(PointAtPixelW(image, u, v, d));
     }
   }
   return input;

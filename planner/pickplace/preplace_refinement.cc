@@ -64,9 +64,7 @@ InHandEstimate EstimateObjectInHand(const perception::DepthImage& image, std::ui
       const size_t i = static_cast<size_t>(v) * image.width_px + u;
       if (image.mask[i] != label || !(image.depth_m[i] > 0.0f)) continue;
       if (seen++ % stride != 0) continue;
-      const double z = image.depth_m[i];
-      const Eigen::Vector3d p_C((u - image.cx_px) * z / image.fx_px, (v - image.cy_px) * z / image.fy_px, z);
-      observed_W.push_back(image.X_WC * p_C);
+      observed_W.push_back(perception::PointAtPixelW(image, u, v, image.depth_m[i]));
     }
   est.observed_points = static_cast<int>(observed_W.size());
   if (est.observed_points < 20) {

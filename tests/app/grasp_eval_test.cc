@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "workflows/evaluation/diffusion_grasp_choice.h"
 #include "workflows/evaluation/grasp_evaluation.h"
 #include "workflows/validation/perception_frame.h"
 #include "tests/app/run_twinpick.h"

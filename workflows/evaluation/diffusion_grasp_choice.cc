@@ -30,8 +30,7 @@ std::vector<Eigen::Vector3d> SceneCloudInCube(const planner::perception::DepthIm
     for (int u = 0; u < image.width_px; u += 2) {
       const float d = image.depth_m[static_cast<std::size_t>(v) * image.width_px + u];
       if (!(d > 0.0f)) continue;
-      const Eigen::Vector3d p_W = image.X_WC * Eigen::Vector3d((u - image.cx_px) * d / image.fx_px,
-                                                               (v - image.cy_px) * d / image.fy_px, d);
+      const Eigen::Vector3d p_W = planner::perception::PointAtPixelW(image, u, v, d);
       if ((p_W.array() >= lo.array()).all() && (p_W.array() < hi.array()).all()) cloud_W_m.push_back(p_W);
     }
   }
@@ -71,12 +70,14 @@ DiffusionChoice ChooseDiffusionGrasp(const planner::learning::GraspNetworks& net
   const bool hand_region = selection.order != DiffusionOrder::kGrs;
   const bool checked = selection.order == DiffusionOrder::kChecked;
   const bool by_critic = checked && nets.info().pose_critic;
-  DiffusionChoice choice, waiting;
-  for (int bin = planner::grasp::kNumGrsBins - 1; bin >= 0 && !choice.found; --bin) {
+  const bool critic_known = nets.info().pose_critic && (critic_threshold >= 0.0 || by_critic);
+  int samples_drawn = 0, samples_in_mask = 0;
+  std::vector<Eigen::Isometry3d> top_bin_poses;
+  DiffusionChoice chosen, waiting;
+  for (int bin = planner::grasp::kNumGrsBins - 1; bin >= 0 && !chosen.found; --bin) {
     const std::vector<Eigen::Isometry3d> poses = planner::learning::SampleGraspPoses(nets, volumes, samples, bin, rng);
-    if (bin == planner::grasp::kNumGrsBins - 1) choice.top_bin_poses = poses;
-    choice.samples_drawn += static_cast<int>(poses.size());
-    const bool critic_known = nets.info().pose_critic && (critic_threshold >= 0.0 || by_critic);
+    if (bin == planner::grasp::kNumGrsBins - 1) top_bin_poses = poses;
+    samples_drawn += static_cast<int>(poses.size());
     const std::vector<float> critic = critic_known ? nets.PoseValidness(volumes, poses) : std::vector<float>(poses.size(), -1.0f);
     // The bin's best survivor of the masks.
     DiffusionChoice best;
@@ -85,7 +86,7 @@ DiffusionChoice ChooseDiffusionGrasp(const planner::learning::GraspNetworks& net
       const int idx = DetectorVoxelOf(volumes, X_WH.translation());
       if (idx < 0 || !(At(volumes.validness, idx) >= validness_mask)) continue;
       if (critic_threshold >= 0.0 && critic[i] < critic_threshold) continue;
-      ++choice.samples_in_mask;
+      ++samples_in_mask;
       DiffusionChoice c;
       c.found = true;
       c.X_WH = X_WH;
@@ -103,17 +104,13 @@ DiffusionChoice ChooseDiffusionGrasp(const planner::learning::GraspNetworks& net
       if (!waiting.found) waiting = best;
       continue;
     }
-    best.samples_drawn = choice.samples_drawn;
-    best.samples_in_mask = choice.samples_in_mask;
-    best.top_bin_poses = std::move(choice.top_bin_poses);
-    choice = std::move(best);
+    chosen = best;
   }
-  if (!choice.found && waiting.found) {
-    waiting.samples_drawn = choice.samples_drawn;
-    waiting.samples_in_mask = choice.samples_in_mask;
-    waiting.top_bin_poses = std::move(choice.top_bin_poses);
-    choice = std::move(waiting);
-  }
+  // No bin's best passed the check: the first waiting one (or none).
+  DiffusionChoice choice = chosen.found ? chosen : waiting;
+  choice.samples_drawn = samples_drawn;
+  choice.samples_in_mask = samples_in_mask;
+  choice.top_bin_poses = std::move(top_bin_poses);
   return choice;
 }
 

@@ -10,6 +10,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "workflows/evaluation/diffusion_grasp_choice.h"
 #include "workflows/evaluation/evaluation.h"
 #include "workflows/report/provenance.h"
 #include "workflows/validation/perception_frame.h"
@@ -222,9 +223,10 @@ GraspTrialRecord RunScene(const GraspEvalConfig& config, const planner::learning
   render::ApplyDepthNoise(render::DepthNoiseByName(config.depth_noise), t.scene_seed, frame.intrinsics.fx_px,
                           &frame.depth_m, &frame.mask);
   const Clock::time_point t_tsdf = Clock::now();
-  // The planners' preprocessing: depth holes filled before the TSDF.
-  const planner::perception::PerceptionInput input =
-      PerceiveTarget(frame, scene.target_object, planner::perception::kPlannerFillDepthHolesPx);
+  // The planners' preprocessing: depth holes filled before the TSDF (the diffusion checks read the same image).
+  const planner::perception::DepthImage filled =
+      planner::perception::FillDepthHoles(ToDepthImage(frame), planner::perception::kPlannerFillDepthHolesPx);
+  const planner::perception::PerceptionInput input = PerceiveTarget(frame, filled, scene.target_object);
   t.tsdf_s = SecondsSince(t_tsdf);
   t.perception_s = SecondsSince(t0);
 
@@ -252,8 +254,7 @@ GraspTrialRecord RunScene(const GraspEvalConfig& config, const planner::learning
     DiffusionSelection selection;
     selection.order = DiffusionOrderByName(config.selection);
     selection.target_cloud_W_m = input.target_cloud_W_m;
-    selection.scene_cloud_W_m = SceneCloudInCube(
-        planner::perception::FillDepthHoles(ToDepthImage(frame), planner::perception::kPlannerFillDepthHolesPx), volumes);
+    selection.scene_cloud_W_m = SceneCloudInCube(filled, volumes);
     const DiffusionChoice c =
         ChooseDiffusionGrasp(nets, volumes, config.samples, config.validness_mask, rng, critic ? 0.5 : -1.0, selection);
     // --mask-stats: the first unmasked samples of the top bin, each tried in the floating hand.

@@ -18,7 +18,6 @@
 #include <nlohmann/json.hpp>
 
 #include "planner/learning/grasp_networks.h"
-#include "workflows/evaluation/diffusion_grasp_choice.h"
 
 namespace twinpick::workflows {
 

@@ -44,10 +44,14 @@ planner::perception::DepthImage ToDepthImage(const render::SensorFrame& frame) {
 
 planner::perception::PerceptionInput PerceiveTarget(const render::SensorFrame& frame, int target_index,
                                                     int fill_holes_px) {
+  return PerceiveTarget(frame, planner::perception::FillDepthHoles(ToDepthImage(frame), fill_holes_px), target_index);
+}
+
+planner::perception::PerceptionInput PerceiveTarget(const render::SensorFrame& frame,
+                                                    const planner::perception::DepthImage& image, int target_index) {
   for (const render::ObjectPose& pose : frame.objects) {
     if (pose.index != target_index) continue;
-    return planner::perception::BuildPerceptionInput(
-        planner::perception::FillDepthHoles(ToDepthImage(frame), fill_holes_px), target_index, pose.p_WO_m, kTableTopZ_m);
+    return planner::perception::BuildPerceptionInput(image, target_index, pose.p_WO_m, kTableTopZ_m);
   }
   throw twinpick::InputError("sensor frame " + frame.camera_name, "target_index",
                          "no body obj_" + std::to_string(target_index) + " among the frame's " +

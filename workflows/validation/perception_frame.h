@@ -22,6 +22,10 @@ planner::perception::DepthImage ToDepthImage(const render::SensorFrame& frame);
 // the frame has no such object or no mask.
 planner::perception::PerceptionInput PerceiveTarget(const render::SensorFrame& frame, int target_index,
                                                     int fill_holes_px = 0);
+// The same from image, the frame's depth as the caller already prepared it (e.g. hole-filled once
+// for several uses); the cube's position and the errors as above.
+planner::perception::PerceptionInput PerceiveTarget(const render::SensorFrame& frame,
+                                                    const planner::perception::DepthImage& image, int target_index);
 
 // Renders cam_pick (the top-down depth camera) with renderer from d (after mj_forward; m is the
 // renderer's model) and builds the input for body "obj_<target_index>". Use a 640 x 480 renderer

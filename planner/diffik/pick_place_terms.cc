@@ -142,26 +142,35 @@ void SetCouplingRows(const PickPlaceSpec& spec, const PickPlaceOffsets& offsets,
 
 int SetCollisionRows(const kinematics::ArmKinematics& kin, const kinematics::CollisionModel* collision,
                      const PickPlaceLinearisation& lin, const DiffIkOptions& options,
-                     const std::array<double, 6>& threshold_m, qp::QpProblem* p, CollisionClearance* clearance) {
+                     const std::array<double, 6>& threshold_m, qp::QpProblem* p, CollisionClearance* clearance,
+                     StepCollisionRows* step_rows) {
   const int n = static_cast<int>(p->H.rows());
-  std::array<CollisionRows, 6> rows;
+  StepCollisionRows local;
+  StepCollisionRows& built = step_rows ? *step_rows : local;
+  std::array<CollisionRows, 6>& rows = built.rows;
   int m = 0;
   for (int k = 0; k < 6; ++k) {
     if (!collision) continue;
-    if (clearance == nullptr) {
+    if (built.threshold_m[k] == threshold_m[k]) {
+      // Built this step at this threshold: the same query would give the same rows.
+    } else if (clearance == nullptr) {
       rows[k] = BuildCollisionRows(kin, *collision, lin.frames[k], options, threshold_m[k]);
     } else if (clearance->lower_bound_m[k] < threshold_m[k]) {
       // Look a little further, so that the next steps can skip while nothing is near.
       const double query_m = threshold_m[k] + CollisionClearance::kClearanceLookahead_m;
       rows[k] = BuildCollisionRows(kin, *collision, lin.frames[k], options, threshold_m[k], query_m);
       clearance->lower_bound_m[k] = std::min(rows[k].min_distance_m, query_m);
+    } else {
+      rows[k] = CollisionRows{};  // nothing within the threshold
     }
+    built.threshold_m[k] = threshold_m[k];
     m += rows[k].rows();
   }
   p->C.setZero(m, n);
   p->d.setZero(m);
   int r = 0;
   for (int k = 0; k < 6; ++k) {
+    if (!collision) continue;
     p->C.block(r, 7 * k, rows[k].rows(), 7) = rows[k].G;
     p->d.segment(r, rows[k].rows()) = rows[k].h;
     r += rows[k].rows();

@@ -101,13 +101,24 @@ struct CollisionClearance {
   void Moved(int k, double displacement_m) { lower_bound_m[k] -= 2.0 * displacement_m; }
 };
 
+// The collision rows of the step being solved, per configuration, with the threshold each was
+// built at: a widening re-queries only the configurations whose threshold rose (the others' rows
+// would come out the same). Reset() at the start of every step (the frames change).
+struct StepCollisionRows {
+  std::array<CollisionRows, 6> rows;
+  std::array<double, 6> threshold_m;
+  StepCollisionRows() { Reset(); }
+  void Reset() { threshold_m.fill(-1.0); }  // none built this step
+};
+
 // Collision rows of every configuration at its query threshold, stacked into p->C, p->d; returns
 // the row count (0 without a collision model). With a clearance, configurations whose bound is
 // at least their threshold are not queried (the same rows), and the others update their bound.
+// With step_rows, a configuration whose rows were built this step at the same threshold keeps them.
 int SetCollisionRows(const kinematics::ArmKinematics& kin, const kinematics::CollisionModel* collision,
                      const PickPlaceLinearisation& lin, const DiffIkOptions& options,
                      const std::array<double, 6>& threshold_m, qp::QpProblem* p,
-                     CollisionClearance* clearance = nullptr);
+                     CollisionClearance* clearance = nullptr, StepCollisionRows* step_rows = nullptr);
 
 // Raise each configuration's threshold to what the step x needs; true when one was raised.
 // moved_m (optional): each configuration's MaxProxyDisplacementM for x, as computed on the way.

@@ -15,14 +15,21 @@ namespace {
 
 enum class Kind { kHalfspace, kBox, kCapsule, kFcl, kCloud };
 
-// A downsampled point cloud: points grouped into leaves of nearby points with their boxes.
+// A downsampled point cloud: points grouped into leaves of nearby points with their boxes, and
+// the tree of the median splits that made them (each node's box holds its children's).
 struct Cloud {
   struct Leaf {
     Eigen::Vector3d lo, hi;
     int begin = 0, end = 0;
   };
+  struct Node {
+    Eigen::Vector3d lo, hi;
+    int left = -1, right = -1;  // child nodes; -1, -1: a leaf
+    int leaf = -1;              // index into leaves for a leaf node
+  };
   std::vector<Eigen::Vector3d> points_W;
-  std::vector<Leaf> leaves;
+  std::vector<Leaf> leaves;  // in the tree's left-to-right order
+  std::vector<Node> nodes;   // nodes[0] is the root (empty cloud: no nodes)
   double radius_m = 0.0;
 };
 
@@ -54,24 +61,31 @@ bool Overlap(const Eigen::Vector3d& lo1, const Eigen::Vector3d& hi1, const Eigen
   return (lo1.array() - inflate <= hi2.array()).all() && (lo2.array() <= hi1.array() + inflate).all();
 }
 
-// Group points [begin, end) into leaves by recursive median splits along the longest extent.
-void BuildLeaves(std::vector<Eigen::Vector3d>& pts, int begin, int end, double radius, std::vector<Cloud::Leaf>* out) {
+// Group points [begin, end) into leaves by recursive median splits along the longest extent;
+// returns the subtree's node index.
+int BuildLeaves(std::vector<Eigen::Vector3d>& pts, int begin, int end, double radius, Cloud* cloud) {
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = Eigen::Vector3d::Constant(-INFINITY);
   for (int i = begin; i < end; ++i) {
     lo = lo.cwiseMin(pts[i]);
     hi = hi.cwiseMax(pts[i]);
   }
+  const int node = static_cast<int>(cloud->nodes.size());
+  cloud->nodes.push_back({lo.array() - radius, hi.array() + radius});
   if (end - begin <= kLeafSize) {
-    out->push_back({lo.array() - radius, hi.array() + radius, begin, end});
-    return;
+    cloud->nodes[node].leaf = static_cast<int>(cloud->leaves.size());
+    cloud->leaves.push_back({lo.array() - radius, hi.array() + radius, begin, end});
+    return node;
   }
   int axis = 0;
   (hi - lo).maxCoeff(&axis);
   const int mid = (begin + end) / 2;
   std::nth_element(pts.begin() + begin, pts.begin() + mid, pts.begin() + end,
                    [axis](const Eigen::Vector3d& p, const Eigen::Vector3d& q) { return p[axis] < q[axis]; });
-  BuildLeaves(pts, begin, mid, radius, out);
-  BuildLeaves(pts, mid, end, radius, out);
+  const int left = BuildLeaves(pts, begin, mid, radius, cloud);
+  const int right = BuildLeaves(pts, mid, end, radius, cloud);
+  cloud->nodes[node].left = left;
+  cloud->nodes[node].right = right;
+  return node;
 }
 
 // Capsule-vs-cloud: the closest point sphere, if any is closer than threshold.
@@ -82,8 +96,20 @@ bool CloudDistance(const Cloud& c, const ProxyW& p, double threshold, PrimitiveD
   double best2 = reach * reach;
   int best_i = -1;
   Eigen::Vector3d best_c;
-  for (const Cloud::Leaf& leaf : c.leaves) {
-    if (!Overlap(p.lo, p.hi, leaf.lo, leaf.hi, threshold)) continue;
+  // The leaves whose boxes overlap the proxy's, found down the tree left to right (the leaves'
+  // order: the same closest point, ties included, as a scan of every leaf).
+  int stack[64];
+  int top = 0;
+  if (!c.nodes.empty()) stack[top++] = 0;
+  while (top > 0) {
+    const Cloud::Node& node = c.nodes[stack[--top]];
+    if (!Overlap(p.lo, p.hi, node.lo, node.hi, threshold)) continue;
+    if (node.leaf < 0) {
+      stack[top++] = node.right;  // popped after the left subtree
+      stack[top++] = node.left;
+      continue;
+    }
+    const Cloud::Leaf& leaf = c.leaves[node.leaf];
     for (int i = leaf.begin; i < leaf.end; ++i) {
       const Eigen::Vector3d& x = c.points_W[i];
       const double t = dd > 0.0 ? std::clamp((x - p.a).dot(d) / dd, 0.0, 1.0) : 0.0;
@@ -373,7 +399,8 @@ int CollisionModel::AddPointCloud(const std::vector<Eigen::Vector3d>& points_W, 
   s.cloud.points_W = VoxelDownsample(points_W, voxel_m);
   s.cloud.radius_m = CloudPointRadius(voxel_m);
   // Leaves of nearby points; the cloud's box is the union of the leaf boxes.
-  BuildLeaves(s.cloud.points_W, 0, static_cast<int>(s.cloud.points_W.size()), s.cloud.radius_m, &s.cloud.leaves);
+  if (!s.cloud.points_W.empty())
+    BuildLeaves(s.cloud.points_W, 0, static_cast<int>(s.cloud.points_W.size()), s.cloud.radius_m, &s.cloud);
   s.lo_W = Eigen::Vector3d::Constant(INFINITY);
   s.hi_W = Eigen::Vector3d::Constant(-INFINITY);
   for (const Cloud::Leaf& l : s.cloud.leaves) {

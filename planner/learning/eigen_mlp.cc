@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "planner/learning/mat_vec.h"
+
 namespace twinpick::planner::learning {
 
 namespace {
@@ -39,8 +41,12 @@ Eigen::MatrixXf EigenDiffusionMlp::Forward(const Eigen::MatrixXf& poses_27xB, in
 FoldedDiffusionMlp::FoldedDiffusionMlp(const EigenDiffusionMlp& mlp, const Eigen::VectorXf& condition_131)
     : mlp_(mlp) {
   for (size_t i = 0; i + 1 < mlp.weights.size(); ++i)
-    if (mlp.weights[i].rows() != kDiffusionHidden)
+    if (mlp.weights[i].rows() != kDiffusionHidden || (i > 0 && mlp.weights[i].cols() != kDiffusionHidden))
       throw std::logic_error("FoldedDiffusionMlp: hidden layers must be " + std::to_string(kDiffusionHidden) + " wide");
+  if (mlp.weights.size() < 2 || mlp.weights.back().rows() != kDiffusionOutputSize ||
+      mlp.weights.back().cols() != kDiffusionHidden)
+    throw std::logic_error("FoldedDiffusionMlp: the output layer must be " + std::to_string(kDiffusionOutputSize) + " x " +
+                           std::to_string(kDiffusionHidden));
   // bias0[:, k-1] = b0 + W0_time time(k) + W0_condition condition.
   const Eigen::MatrixXf& W0 = mlp.weights[0];
   const Eigen::VectorXf fixed = mlp.biases[0] + W0.rightCols(kGrsBinInputs + kSceneEmbeddingSize) * condition_131;
@@ -51,18 +57,23 @@ FoldedDiffusionMlp::FoldedDiffusionMlp(const EigenDiffusionMlp& mlp, const Eigen
 }
 
 void FoldedDiffusionMlp::Forward(const float* pose_27, int k, float* out_6) const {
-  // Fixed-size activations on the stack; the weights stay where the MLP holds them.
+  // Fixed-size activations on the stack (two, used in turn); the weights stay where the MLP holds them.
   using Hidden = Eigen::Matrix<float, kDiffusionHidden, 1>;
-  const Eigen::Map<const Eigen::Matrix<float, kPoseEncodingSize, 1>> pose(pose_27);
-  Hidden h = mlp_.weights[0].leftCols(kPoseEncodingSize) * pose + bias0_.col(k - 1);
+  Hidden h, next;
+  const Eigen::MatrixXf& W0 = mlp_.weights[0];
+  MatVecAdd(W0.data(), kDiffusionHidden, kPoseEncodingSize, static_cast<int>(W0.outerStride()), pose_27,
+            bias0_.col(k - 1).data(), h.data());
   Silu(h);
   const size_t n = mlp_.weights.size();
   for (size_t i = 1; i + 1 < n; ++i) {
-    h = mlp_.weights[i] * h + mlp_.biases[i];
-    Silu(h);
+    MatVecAdd(mlp_.weights[i].data(), kDiffusionHidden, kDiffusionHidden, kDiffusionHidden, h.data(),
+              mlp_.biases[i].data(), next.data());
+    Silu(next);
+    h.swap(next);
   }
-  Eigen::Map<Eigen::Matrix<float, kDiffusionOutputSize, 1>> out(out_6);
-  out = mlp_.weights[n - 1] * h + mlp_.biases[n - 1];
+  const Eigen::MatrixXf& W_out = mlp_.weights[n - 1];
+  MatVecAdd(W_out.data(), kDiffusionOutputSize, kDiffusionHidden, static_cast<int>(W_out.outerStride()), h.data(),
+            mlp_.biases[n - 1].data(), out_6);
 }
 
 }  // namespace twinpick::planner::learning

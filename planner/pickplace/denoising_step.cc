@@ -111,22 +111,27 @@ qp::QpStatus DenoisingProblem::Solve(Mode mode, const Vector6d& V_W, const Eigen
   // Collision rows of every configuration, each query wide enough for its step.
   std::array<double, 6> threshold_m;
   for (int k = 0; k < 6; ++k) threshold_m[k] = std::max(options_.collision_activation_m, last_threshold_m_[k]);
-  diffik::SetCollisionRows(kin_, collision_, lin, options_, threshold_m, &p, &clearance_);
+  step_rows_.Reset();
+  diffik::SetCollisionRows(kin_, collision_, lin, options_, threshold_m, &p, &clearance_, &step_rows_);
 
-  // Solve; when the corrections cannot be met this step, retry with smaller ones.
+  // Solve; when the corrections cannot be met this step, retry with smaller ones. H and A_eq stay
+  // the same within the step (only b_eq and the collision rows change), so every solve after the
+  // first starts from the equalities' factorisation.
   qp::QpResult s;
+  bool factorised = false;
   std::array<double, 6> moved_m{};  // the last solve's proxy displacements (measured when widening)
   for (int pass = 0; pass < kMaxWidenPasses; ++pass) {
     const std::array<double, 3> correction = {1.0, 0.25, 0.0};
     for (int i = 0; i < (projection ? 1 : 3); ++i) {
       diffik::SetCouplingRows(spec_, offsets_, lin, X_WO_beta_, correction[i], &p);
-      s = solver_.Solve(p);
+      s = factorised ? solver_.Resolve(p) : solver_.Solve(p);
+      factorised = true;
       ++solves_;
       if (s.status == qp::QpStatus::kOptimal) break;
     }
     if (s.status != qp::QpStatus::kOptimal) return s.status;
     if (!collision_ || !diffik::WidenCollisionThresholds(kin_, lin, options_, s.x, &threshold_m, &moved_m)) break;
-    diffik::SetCollisionRows(kin_, collision_, lin, options_, threshold_m, &p, &clearance_);
+    diffik::SetCollisionRows(kin_, collision_, lin, options_, threshold_m, &p, &clearance_, &step_rows_);
   }
 
   // Apply: joint steps, and the object's place pose moved by xi_beta (mixed frame); remember the

@@ -86,6 +86,8 @@ class DenoisingProblem {
   std::array<double, 6> last_threshold_m_{};
   // Per configuration: how far every pair is at least (skips queries that would find nothing).
   diffik::CollisionClearance clearance_;
+  // This step's collision rows per configuration (a widening rebuilds only the widened ones).
+  diffik::StepCollisionRows step_rows_;
 };
 
 }  // namespace twinpick::planner::pickplace

@@ -61,6 +61,11 @@ struct GiWorkspace {
   std::vector<char> in_working;      // m_eq + m_in + 2n, 1 when the constraint is in the working set
   int q = 0;                         // working-set size
   int num_eq_active = 0;             // equalities in the working set (they come first)
+  // The equalities' factorisation of the last solve is intact (J's first num_eq_active columns,
+  // R's leading triangle; later steps only rotate the columns after them), so a solve of the
+  // same H and A_eq can start from it. dependent_eq: the equalities skipped as redundant.
+  bool equalities_ready = false;
+  std::vector<int> dependent_eq;
 
   void Resize(int n_new, int m_eq_new, int m_in_new) {
     n = n_new;
@@ -90,6 +95,17 @@ struct GiWorkspace {
     in_hi.resize(m_in);
     active.resize(n);
     nz.resize(n);
+    in_working.resize(m_eq + m_in + 2 * n);
+    equalities_ready = false;
+  }
+  // Only the inequality rows' storage (the factorisation is kept).
+  void ResizeInequalities(int m_in_new) {
+    m_in = m_in_new;
+    Ct.resize(n, m_in);
+    norm_in.resize(m_in);
+    v_in.resize(m_in);
+    in_lo.resize(m_in);
+    in_hi.resize(m_in);
     in_working.resize(m_eq + m_in + 2 * n);
   }
 };
@@ -252,8 +268,14 @@ class GoldfarbIdnani {
         m_in_(static_cast<int>(p.d.size())) {}
 
   QpResult Run();
+  // Run for the previous solve's H and A_eq: starts from their factorisation in the workspace.
+  QpResult Rerun();
 
  private:
+  // Adds the inequalities and bounds (the dual active-set iteration) to the working set.
+  QpResult InequalityPhase();
+  // The inequality rows' supports, norms and cached slacks; clears the working-set marks.
+  void PrepareInequalityRows();
   // Setup: block Cholesky, J = L^-T, x = -H^-1 g, constraint row data. False: H not PD.
   bool Factorise();
   void PrepareRows();
@@ -348,6 +370,13 @@ void GoldfarbIdnani::PrepareRows() {
     NonzeroRange(p_.A_eq.row(k), &w.eq_lo[k], &w.eq_hi[k]);
     w.norm_eq[k] = p_.A_eq.row(k).norm();
   }
+  PrepareInequalityRows();
+  w.q = 0;
+  w.num_eq_active = 0;
+}
+
+void GoldfarbIdnani::PrepareInequalityRows() {
+  Workspace& w = ws_;
   if (m_in_ > 0) w.Ct = p_.C.transpose();
   for (int i = 0; i < m_in_; ++i) {
     NonzeroRange(w.Ct.col(i), &w.in_lo[i], &w.in_hi[i]);
@@ -356,8 +385,6 @@ void GoldfarbIdnani::PrepareRows() {
   std::fill(w.in_working.begin(), w.in_working.end(), 0);
   w.dirty_lo = 0;
   w.dirty_hi = n_;
-  w.q = 0;
-  w.num_eq_active = 0;
 }
 
 double GoldfarbIdnani::Slack(int k) const {
@@ -663,6 +690,8 @@ QpResult GoldfarbIdnani::Finish(QpStatus status, const char* message) {
 
 QpResult GoldfarbIdnani::Run() {
   Workspace& w = ws_;
+  w.equalities_ready = false;
+  w.dependent_eq.clear();
   if (!Factorise()) {
     QpResult res;
     res.status = QpStatus::kInvalidProblem;
@@ -682,7 +711,10 @@ QpResult GoldfarbIdnani::Run() {
     const double s = Slack(k);
     if (w.q >= n_ || std::abs(w.d[w.q]) <= kDependenceTol * d_norm) {
       // Linearly dependent on earlier equalities: redundant or inconsistent.
-      if (std::abs(s) <= ViolationTolerance(k)) continue;
+      if (std::abs(s) <= ViolationTolerance(k)) {
+        w.dependent_eq.push_back(k);
+        continue;
+      }
       return Finish(QpStatus::kInfeasible, "equality constraints are inconsistent");
     }
     // Full step; the equality multipliers are not tracked here (Polish recomputes them).
@@ -693,7 +725,28 @@ QpResult GoldfarbIdnani::Run() {
     Touch(lo, hi);
     Add(k, t);
   }
+  w.equalities_ready = true;
+  return InequalityPhase();
+}
 
+QpResult GoldfarbIdnani::Rerun() {
+  Workspace& w = ws_;
+  PrepareInequalityRows();
+  // The working set is the equalities again; x is their constrained minimum for this g and b_eq.
+  w.q = w.num_eq_active;
+  for (int i = 0; i < w.q; ++i) w.in_working[w.active[i]] = 1;
+  Polish();
+  for (const int k : w.dependent_eq) {
+    if (std::abs(Slack(k)) > ViolationTolerance(k)) {
+      w.equalities_ready = false;  // a fresh solve decides again
+      return Finish(QpStatus::kInfeasible, "equality constraints are inconsistent");
+    }
+  }
+  return InequalityPhase();
+}
+
+QpResult GoldfarbIdnani::InequalityPhase() {
+  Workspace& w = ws_;
   // Inequalities and bounds: add the most violated, dropping those whose multiplier vanishes.
   int polish_rounds = 0;
   for (;;) {
@@ -776,6 +829,25 @@ QpResult DenseQpSolver::Solve(const QpProblem& problem, const QpOptions& options
   const int m_eq = static_cast<int>(problem.b_eq.size()), m_in = static_cast<int>(problem.d.size());
   if (ws.n != n || ws.m_eq != m_eq || ws.m_in != m_in) ws.Resize(n, m_eq, m_in);
   return GoldfarbIdnani(problem, options, ws).Run();
+}
+
+QpResult DenseQpSolver::Resolve(const QpProblem& problem, const QpOptions& options) {
+  const int n = problem.num_variables();
+  const int m_eq = static_cast<int>(problem.b_eq.size()), m_in = static_cast<int>(problem.d.size());
+  if (!workspace_ || m_eq == 0 || !workspace_->data.equalities_ready || workspace_->data.n != n ||
+      workspace_->data.m_eq != m_eq)
+    return Solve(problem, options);
+  std::string why;
+  if (!problem.IsValid(&why)) {
+    QpResult res;
+    res.status = QpStatus::kInvalidProblem;
+    res.message = why;
+    return res;
+  }
+  if (options.max_iterations < 0 || !(options.feasibility_tolerance >= 0.0)) return Solve(problem, options);
+  detail::GiWorkspace& ws = workspace_->data;
+  if (ws.m_in != m_in) ws.ResizeInequalities(m_in);
+  return GoldfarbIdnani(problem, options, ws).Rerun();
 }
 
 }  // namespace twinpick::planner::qp

@@ -67,6 +67,13 @@ struct QpResult {
 class DenseQpSolver {
  public:
   QpResult Solve(const QpProblem& problem, const QpOptions& options = {});
+  // Solve for a problem whose H, hessian_blocks and A_eq are exactly the previous call's (the
+  // caller's promise; g, b_eq, C, d, lb and ub may change, C may gain or lose rows): starts from the
+  // equalities' factorisation left in the workspace instead of computing it again (with tens of
+  // equality rows, most of a solve). The same optimum as Solve up to rounding. Falls back to Solve
+  // when there is nothing to start from (first call, other sizes, no equalities, an earlier
+  // failure while adding them).
+  QpResult Resolve(const QpProblem& problem, const QpOptions& options = {});
 
  private:
   struct Workspace;

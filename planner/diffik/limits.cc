@@ -36,9 +36,9 @@ CollisionRows BuildCollisionRows(const kinematics::ArmKinematics& kin, const kin
                                  const kinematics::ArmKinematics::Frames& frames, const DiffIkOptions& options,
                                  double threshold_m, double query_threshold_m) {
   const double query_m = std::max(threshold_m, query_threshold_m);
-  const auto env = collision.ClosePairs(frames, query_m);
+  std::vector<kinematics::ProximityPair> env;
   std::vector<kinematics::SelfPair> self;
-  if (options.self_collision) self = collision.CloseSelfPairs(frames, query_m);
+  collision.CloseEnvAndSelfPairs(frames, query_m, &env, options.self_collision ? &self : nullptr);
   CollisionRows r;
   r.G.resize(static_cast<int>(env.size() + self.size()), 7);
   r.h.resize(r.G.rows());

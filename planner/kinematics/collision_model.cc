@@ -110,6 +110,14 @@ bool CloudDistance(const Cloud& c, const ProxyW& p, double threshold, PrimitiveD
       continue;
     }
     const Cloud::Leaf& leaf = c.leaves[node.leaf];
+    // A leaf whose points' box is farther from the segment's box than the best so far cannot
+    // improve it (the bound is lowered by 1e-9 of itself and 1e-18 m^2 against rounding).
+    double gap2 = 0.0;
+    for (int a = 0; a < 3; ++a) {
+      const double gap = std::max({0.0, (leaf.lo[a] + c.radius_m) - (p.hi[a] - p.r), (p.lo[a] + p.r) - (leaf.hi[a] - c.radius_m)});
+      gap2 += gap * gap;
+    }
+    if (gap2 * (1.0 - 1e-9) - 1e-18 >= best2) continue;
     for (int i = leaf.begin; i < leaf.end; ++i) {
       const Eigen::Vector3d& x = c.points_W[i];
       const double t = dd > 0.0 ? std::clamp((x - p.a).dot(d) / dd, 0.0, 1.0) : 0.0;
@@ -478,13 +486,8 @@ const std::string& CollisionModel::shape_name(int shape) const {
 const std::vector<std::pair<int, int>>& CollisionModel::self_pairs() const { return impl_->self_pairs; }
 
 std::vector<ProximityPair> CollisionModel::ClosePairs(const ArmKinematics::Frames& frames, double threshold_m) const {
-  std::vector<ProxyW> P;
-  impl_->Place(frames, &P);
   std::vector<ProximityPair> out;
-  impl_->ForEachEnvPair(P, threshold_m, [&out](int i, int s, const PrimitiveDistance& r) {
-    out.push_back({i, s, r.distance_m, r.p_capsule_W, r.p_other_W, r.normal_W});
-    return false;
-  });
+  CloseEnvAndSelfPairs(frames, threshold_m, &out, nullptr);
   return out;
 }
 
@@ -497,6 +500,23 @@ std::vector<SelfPair> CollisionModel::CloseSelfPairs(const ArmKinematics::Frames
     return false;
   });
   return out;
+}
+
+void CollisionModel::CloseEnvAndSelfPairs(const ArmKinematics::Frames& frames, double threshold_m,
+                                          std::vector<ProximityPair>* env, std::vector<SelfPair>* self) const {
+  std::vector<ProxyW> P;
+  impl_->Place(frames, &P);
+  env->clear();
+  impl_->ForEachEnvPair(P, threshold_m, [env](int i, int s, const PrimitiveDistance& r) {
+    env->push_back({i, s, r.distance_m, r.p_capsule_W, r.p_other_W, r.normal_W});
+    return false;
+  });
+  if (self == nullptr) return;
+  self->clear();
+  impl_->ForEachSelfPair(P, threshold_m, [self](int i, int j, const PrimitiveDistance& r) {
+    self->push_back({i, j, r.distance_m, r.p_capsule_W, r.p_other_W, r.normal_W});
+    return false;
+  });
 }
 
 bool CollisionModel::InCollision(const ArmKinematics::Frames& frames, double margin_m) const {

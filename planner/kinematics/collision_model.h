@@ -83,6 +83,9 @@ class CollisionModel {
   std::vector<ProximityPair> ClosePairs(const ArmKinematics::Frames& frames, double threshold_m) const;
   // Non-adjacent link pairs closer than threshold_m.
   std::vector<SelfPair> CloseSelfPairs(const ArmKinematics::Frames& frames, double threshold_m) const;
+  // Both of the above with the proxies placed once (self may be null: environment pairs only).
+  void CloseEnvAndSelfPairs(const ArmKinematics::Frames& frames, double threshold_m, std::vector<ProximityPair>* env,
+                            std::vector<SelfPair>* self) const;
   // True when any pair (environment or self) is closer than margin_m.
   bool InCollision(const ArmKinematics::Frames& frames, double margin_m) const;
   // True when a capsule (segment a_W-b_W, radius; a sphere when a_W == b_W) not on the robot —

@@ -809,20 +809,29 @@ QpResult GoldfarbIdnani::InequalityPhase() {
 
 }  // namespace
 
-QpResult DenseQpSolver::Solve(const QpProblem& problem, const QpOptions& options) {
+namespace {
+
+// The problem and options checked before any solve: false with *res filled when they are invalid.
+bool ValidInputs(const QpProblem& problem, const QpOptions& options, QpResult* res) {
   std::string why;
   if (!problem.IsValid(&why)) {
-    QpResult res;
-    res.status = QpStatus::kInvalidProblem;
-    res.message = why;
-    return res;
+    res->status = QpStatus::kInvalidProblem;
+    res->message = why;
+    return false;
   }
   if (options.max_iterations < 0 || !(options.feasibility_tolerance >= 0.0)) {
-    QpResult res;
-    res.status = QpStatus::kInvalidProblem;
-    res.message = "QpOptions: max_iterations must be >= 0 and feasibility_tolerance >= 0";
-    return res;
+    res->status = QpStatus::kInvalidProblem;
+    res->message = "QpOptions: max_iterations must be >= 0 and feasibility_tolerance >= 0";
+    return false;
   }
+  return true;
+}
+
+}  // namespace
+
+QpResult DenseQpSolver::Solve(const QpProblem& problem, const QpOptions& options) {
+  QpResult invalid;
+  if (!ValidInputs(problem, options, &invalid)) return invalid;
   if (!workspace_) workspace_ = std::make_shared<Workspace>();
   detail::GiWorkspace& ws = workspace_->data;
   const int n = problem.num_variables();
@@ -837,14 +846,8 @@ QpResult DenseQpSolver::Resolve(const QpProblem& problem, const QpOptions& optio
   if (!workspace_ || m_eq == 0 || !workspace_->data.equalities_ready || workspace_->data.n != n ||
       workspace_->data.m_eq != m_eq)
     return Solve(problem, options);
-  std::string why;
-  if (!problem.IsValid(&why)) {
-    QpResult res;
-    res.status = QpStatus::kInvalidProblem;
-    res.message = why;
-    return res;
-  }
-  if (options.max_iterations < 0 || !(options.feasibility_tolerance >= 0.0)) return Solve(problem, options);
+  QpResult invalid;
+  if (!ValidInputs(problem, options, &invalid)) return invalid;
   detail::GiWorkspace& ws = workspace_->data;
   if (ws.m_in != m_in) ws.ResizeInequalities(m_in);
   return GoldfarbIdnani(problem, options, ws).Rerun();

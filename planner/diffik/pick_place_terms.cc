@@ -170,7 +170,6 @@ int SetCollisionRows(const kinematics::ArmKinematics& kin, const kinematics::Col
   p->d.setZero(m);
   int r = 0;
   for (int k = 0; k < 6; ++k) {
-    if (!collision) continue;
     p->C.block(r, 7 * k, rows[k].rows(), 7) = rows[k].G;
     p->d.segment(r, rows[k].rows()) = rows[k].h;
     r += rows[k].rows();

@@ -15,21 +15,17 @@ namespace {
 
 enum class Kind { kHalfspace, kBox, kCapsule, kFcl, kCloud };
 
-// A downsampled point cloud: points grouped into leaves of nearby points with their boxes, and
-// the tree of the median splits that made them (each node's box holds its children's).
+// A downsampled point cloud: the tree of median splits that groups its points into leaves of
+// nearby points, each node with the box of its points inflated by the point radius.
 struct Cloud {
-  struct Leaf {
-    Eigen::Vector3d lo, hi;
-    int begin = 0, end = 0;
-  };
   struct Node {
     Eigen::Vector3d lo, hi;
     int left = -1, right = -1;  // child nodes; -1, -1: a leaf
-    int leaf = -1;              // index into leaves for a leaf node
+    int begin = 0, end = 0;     // a leaf's points [begin, end)
+    bool IsLeaf() const { return left < 0; }
   };
   std::vector<Eigen::Vector3d> points_W;
-  std::vector<Leaf> leaves;  // in the tree's left-to-right order
-  std::vector<Node> nodes;   // nodes[0] is the root (empty cloud: no nodes)
+  std::vector<Node> nodes;  // nodes[0] is the root (empty cloud: no nodes)
   double radius_m = 0.0;
 };
 
@@ -62,7 +58,7 @@ bool Overlap(const Eigen::Vector3d& lo1, const Eigen::Vector3d& hi1, const Eigen
 }
 
 // Group points [begin, end) into leaves by recursive median splits along the longest extent;
-// returns the subtree's node index.
+// returns the subtree's node index (leaves come left to right in point order).
 int BuildLeaves(std::vector<Eigen::Vector3d>& pts, int begin, int end, double radius, Cloud* cloud) {
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = Eigen::Vector3d::Constant(-INFINITY);
   for (int i = begin; i < end; ++i) {
@@ -72,8 +68,8 @@ int BuildLeaves(std::vector<Eigen::Vector3d>& pts, int begin, int end, double ra
   const int node = static_cast<int>(cloud->nodes.size());
   cloud->nodes.push_back({lo.array() - radius, hi.array() + radius});
   if (end - begin <= kLeafSize) {
-    cloud->nodes[node].leaf = static_cast<int>(cloud->leaves.size());
-    cloud->leaves.push_back({lo.array() - radius, hi.array() + radius, begin, end});
+    cloud->nodes[node].begin = begin;
+    cloud->nodes[node].end = end;
     return node;
   }
   int axis = 0;
@@ -104,12 +100,12 @@ bool CloudDistance(const Cloud& c, const ProxyW& p, double threshold, PrimitiveD
   while (top > 0) {
     const Cloud::Node& node = c.nodes[stack[--top]];
     if (!Overlap(p.lo, p.hi, node.lo, node.hi, threshold)) continue;
-    if (node.leaf < 0) {
+    if (!node.IsLeaf()) {
       stack[top++] = node.right;  // popped after the left subtree
       stack[top++] = node.left;
       continue;
     }
-    const Cloud::Leaf& leaf = c.leaves[node.leaf];
+    const Cloud::Node& leaf = node;
     // A leaf whose points' box is farther from the segment's box than the best so far cannot
     // improve it (the bound is lowered by 1e-9 of itself and 1e-18 m^2 against rounding).
     double gap2 = 0.0;
@@ -276,6 +272,20 @@ struct CollisionModel::Impl {
     }
   }
 
+  // Appends every environment / self pair below threshold.
+  void CollectEnvPairs(const std::vector<ProxyW>& P, double threshold, std::vector<ProximityPair>* out) const {
+    ForEachEnvPair(P, threshold, [out](int i, int s, const PrimitiveDistance& r) {
+      out->push_back({i, s, r.distance_m, r.p_capsule_W, r.p_other_W, r.normal_W});
+      return false;
+    });
+  }
+  void CollectSelfPairs(const std::vector<ProxyW>& P, double threshold, std::vector<SelfPair>* out) const {
+    ForEachSelfPair(P, threshold, [out](int i, int j, const PrimitiveDistance& r) {
+      out->push_back({i, j, r.distance_m, r.p_capsule_W, r.p_other_W, r.normal_W});
+      return false;
+    });
+  }
+
   void AddFromGeom(const mjModel& m, const mjData& d, int g);
 };
 
@@ -406,14 +416,13 @@ int CollisionModel::AddPointCloud(const std::vector<Eigen::Vector3d>& points_W, 
   s.name = name;
   s.cloud.points_W = VoxelDownsample(points_W, voxel_m);
   s.cloud.radius_m = CloudPointRadius(voxel_m);
-  // Leaves of nearby points; the cloud's box is the union of the leaf boxes.
-  if (!s.cloud.points_W.empty())
-    BuildLeaves(s.cloud.points_W, 0, static_cast<int>(s.cloud.points_W.size()), s.cloud.radius_m, &s.cloud);
+  // Leaves of nearby points; the cloud's box is the root's (an empty box for no points).
   s.lo_W = Eigen::Vector3d::Constant(INFINITY);
   s.hi_W = Eigen::Vector3d::Constant(-INFINITY);
-  for (const Cloud::Leaf& l : s.cloud.leaves) {
-    s.lo_W = s.lo_W.cwiseMin(l.lo);
-    s.hi_W = s.hi_W.cwiseMax(l.hi);
+  if (!s.cloud.points_W.empty()) {
+    BuildLeaves(s.cloud.points_W, 0, static_cast<int>(s.cloud.points_W.size()), s.cloud.radius_m, &s.cloud);
+    s.lo_W = s.cloud.nodes[0].lo;
+    s.hi_W = s.cloud.nodes[0].hi;
   }
   impl_->shapes.push_back(std::move(s));
   return num_shapes() - 1;
@@ -495,10 +504,7 @@ std::vector<SelfPair> CollisionModel::CloseSelfPairs(const ArmKinematics::Frames
   std::vector<ProxyW> P;
   impl_->Place(frames, &P);
   std::vector<SelfPair> out;
-  impl_->ForEachSelfPair(P, threshold_m, [&out](int i, int j, const PrimitiveDistance& r) {
-    out.push_back({i, j, r.distance_m, r.p_capsule_W, r.p_other_W, r.normal_W});
-    return false;
-  });
+  impl_->CollectSelfPairs(P, threshold_m, &out);
   return out;
 }
 
@@ -507,16 +513,10 @@ void CollisionModel::CloseEnvAndSelfPairs(const ArmKinematics::Frames& frames, d
   std::vector<ProxyW> P;
   impl_->Place(frames, &P);
   env->clear();
-  impl_->ForEachEnvPair(P, threshold_m, [env](int i, int s, const PrimitiveDistance& r) {
-    env->push_back({i, s, r.distance_m, r.p_capsule_W, r.p_other_W, r.normal_W});
-    return false;
-  });
+  impl_->CollectEnvPairs(P, threshold_m, env);
   if (self == nullptr) return;
   self->clear();
-  impl_->ForEachSelfPair(P, threshold_m, [self](int i, int j, const PrimitiveDistance& r) {
-    self->push_back({i, j, r.distance_m, r.p_capsule_W, r.p_other_W, r.normal_W});
-    return false;
-  });
+  impl_->CollectSelfPairs(P, threshold_m, self);
 }
 
 bool CollisionModel::InCollision(const ArmKinematics::Frames& frames, double margin_m) const {

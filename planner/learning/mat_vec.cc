@@ -2,10 +2,15 @@
 #include "planner/learning/mat_vec.h"
 
 #include <Eigen/Core>
+#if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
+#define TWINPICK_MAT_VEC_AVX2 1
+#endif
 
 namespace twinpick::planner::learning {
 namespace {
+
+#ifdef TWINPICK_MAT_VEC_AVX2
 
 // AVX2/FMA: rows in blocks of 64 (eight independent 8-float accumulators, enough to hide the
 // fused multiply-add's latency), every column's contribution fused in.
@@ -46,6 +51,7 @@ bool HasAvx2Fma() {
   static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
   return has;
 }
+#endif  // TWINPICK_MAT_VEC_AVX2 (other CPUs: Eigen's product only)
 
 }  // namespace
 
@@ -61,9 +67,14 @@ void MatVecAddPortable(const float* W, int rows, int cols, int ld, const float* 
 }
 
 bool MatVecAddAvx2(const float* W, int rows, int cols, int ld, const float* x, const float* b, float* y) {
+#ifdef TWINPICK_MAT_VEC_AVX2
   if (!HasAvx2Fma()) return false;
   MatVecAvx2Kernel(W, rows, cols, ld, x, b, y);
   return true;
+#else
+  (void)W, (void)rows, (void)cols, (void)ld, (void)x, (void)b, (void)y;
+  return false;
+#endif
 }
 
 void MatVecAdd(const float* W, int rows, int cols, int ld, const float* x, const float* b, float* y) {

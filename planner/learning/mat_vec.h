@@ -9,7 +9,8 @@ namespace twinpick::planner::learning {
 // rows, cols >= 1; W[i + j * ld] is W(i, j); b may be null (no bias).
 void MatVecAdd(const float* W, int rows, int cols, int ld, const float* x, const float* b, float* y);
 
-// The two paths by name, for the tests: Eigen's, and the AVX2 one (false: this CPU has no AVX2/FMA).
+// The two paths by name, for the tests: Eigen's, and the AVX2 one (false: this CPU, or a non-x86
+// build, has no AVX2/FMA).
 void MatVecAddPortable(const float* W, int rows, int cols, int ld, const float* x, const float* b, float* y);
 bool MatVecAddAvx2(const float* W, int rows, int cols, int ld, const float* x, const float* b, float* y);
 

@@ -76,6 +76,9 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--critic-threshold", config->critic_threshold,
                   "diffusion: the pose critic's probability a survivor needs, [0, 1] (default: the planner's 0.5; "
                   "docs/results.md)");
+  cmd->add_option("--denoising-steps", config->denoising_steps,
+                  "diffusion: reverse steps over the network's 100-step schedule, [1, 100] (default: the planner's; "
+                  "docs/benchmarks.md)");
   cmd->add_option("--merge", *merge, "join these evaluation folders into --out instead of running")->expected(1, -1);
   auto allow_mismatch = std::make_shared<bool>(false);
   cmd->add_flag("--allow-provenance-mismatch", *allow_mismatch,

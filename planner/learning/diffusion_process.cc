@@ -139,16 +139,28 @@ void DisplacementToOutput(const Vector6d& D, float* out) {
   for (int a = 0; a < 3; ++a) out[3 + a] = static_cast<float>(D[3 + a] / kOutputTranslationScale_m);
 }
 
-Vector6d ReverseTwist(const Vector6d& D_hat, int k, std::mt19937_64* noise) {
-  Vector6d V = StepFraction(k) * D_hat;
-  if (noise != nullptr && k > 1) {
-    // The perturbation level of the pose the step lands on, X_{k-1}.
+Vector6d ReverseTwist(const Vector6d& D_hat, int k, std::mt19937_64* noise) { return ReverseTwist(D_hat, k, k - 1, noise); }
+
+Vector6d ReverseTwist(const Vector6d& D_hat, int k, int k_next, std::mt19937_64* noise) {
+  const int kk = std::clamp(k, 1, kDiffusionSteps);
+  const int next = std::clamp(k_next, 0, kk - 1);
+  Vector6d V = (1.0 - ScheduleFraction(next) / ScheduleFraction(kk)) * D_hat;
+  if (noise != nullptr && next > 0) {
+    // The perturbation level of the pose the step lands on, X_{k_next}.
     std::normal_distribution<double> n01(0.0, 1.0);
-    const double sw = NoiseRotationStd_rad(k - 1), sv = NoiseTranslationStd_m(k - 1);
+    const double sw = NoiseRotationStd_rad(next), sv = NoiseTranslationStd_m(next);
     for (int a = 0; a < 3; ++a) V[a] += sw * n01(*noise);
     for (int a = 0; a < 3; ++a) V[3 + a] += sv * n01(*noise);
   }
   return V;
+}
+
+std::vector<int> ReverseSchedule(int steps) {
+  const int n = std::clamp(steps, 1, kDiffusionSteps);
+  std::vector<int> k(n);
+  // ceil(K j / n) in integers; K / n >= 1 keeps the steps distinct.
+  for (int j = n; j >= 1; --j) k[n - j] = (kDiffusionSteps * j + n - 1) / n;
+  return k;
 }
 
 }  // namespace twinpick::planner::learning

@@ -87,5 +87,13 @@ void DisplacementToOutput(const Vector6d& D, float* out);
 
 // The reverse step's twist: f_k D, plus (with a generator, k > 1) Gaussian noise of std sigma(k-1).
 Vector6d ReverseTwist(const Vector6d& D_hat, int k, std::mt19937_64* noise);
+// The same from step k straight to step k_next in [0, k): (1 - s_{k_next} / s_k) D, plus (with a
+// generator, k_next > 0) noise of std sigma(k_next). k_next = k - 1 is ReverseTwist above.
+Vector6d ReverseTwist(const Vector6d& D_hat, int k, int k_next, std::mt19937_64* noise);
+
+// The steps of a reverse process of `steps` network evaluations in [1, K], descending from K to
+// k >= 1: k_j = ceil(K j / steps) for j = steps .. 1 (steps = K: every k; fewer: the K-step
+// schedule at even spacing, each step covering its share of the way as ReverseTwist(D, k, k_next)).
+std::vector<int> ReverseSchedule(int steps);
 
 }  // namespace twinpick::planner::learning

@@ -168,14 +168,17 @@ class FoldedPoseDenoiser final : public PoseDenoiser {
  public:
   FoldedPoseDenoiser(const EigenDiffusionMlp& mlp, const Eigen::VectorXf& condition, const Eigen::Vector3d& centre_W)
       : mlp_(mlp, condition), centre_W_(centre_W) {}
-  Vector6d Twist(const Eigen::Isometry3d& X_WH, int k, std::mt19937_64* noise) const override {
+  Vector6d Twist(const Eigen::Isometry3d& X_WH, int k, int k_next, std::mt19937_64* noise) const override {
     if (k < 1 || k > kDiffusionSteps)
       throw twinpick::InputError("PoseDenoiser::Twist", "k", "must be in [1, " + std::to_string(kDiffusionSteps) +
                                                              "], got " + std::to_string(k));
+    if (k_next < 0 || k_next >= k)
+      throw twinpick::InputError("PoseDenoiser::Twist", "k_next", "must be in [0, k - 1 = " + std::to_string(k - 1) +
+                                                                  "], got " + std::to_string(k_next));
     float pose[kPoseEncodingSize], out[kDiffusionOutputSize];
     EncodePose(X_WH, centre_W_, pose);
     mlp_.Forward(pose, k, out);
-    return ReverseTwist(OutputToDisplacement(out), k, noise);
+    return ReverseTwist(OutputToDisplacement(out), k, k_next, noise);
   }
 
  private:

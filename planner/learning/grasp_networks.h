@@ -61,7 +61,12 @@ class PoseDenoiser {
   virtual ~PoseDenoiser() = default;
   // DenoisingTwists for the one pose X_WH at step k in [1, kDiffusionSteps] (the same twist up to
   // float rounding); with a generator, the process's noise for step k is added.
-  virtual Vector6d Twist(const Eigen::Isometry3d& X_WH, int k, std::mt19937_64* noise = nullptr) const = 0;
+  Vector6d Twist(const Eigen::Isometry3d& X_WH, int k, std::mt19937_64* noise = nullptr) const {
+    return Twist(X_WH, k, k - 1, noise);
+  }
+  // The step from k straight to k_next in [0, k) of a shorter schedule (ReverseSchedule;
+  // ReverseTwist(D, k, k_next, noise)).
+  virtual Vector6d Twist(const Eigen::Isometry3d& X_WH, int k, int k_next, std::mt19937_64* noise) const = 0;
 };
 
 class GraspNetworks {

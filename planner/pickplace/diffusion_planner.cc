@@ -9,6 +9,7 @@
 #include <random>
 
 #include "planner/grasp/grasp_dataset.h"
+#include "planner/learning/diffusion_process.h"
 #include "planner/parallel/parallel_for.h"
 #include "planner/pickplace/denoising_step.h"
 #include "planner/pickplace/hand_region.h"
@@ -79,7 +80,8 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
   init_options.diffik = o.diffik;
   motion::PickPlaceMotionOptions motion_options = o.motion;
   motion_options.target_shape = world.target_shape;
-  const int K = o.denoising_steps;
+  // The network's steps the reverse process evaluates (every k of the K-step schedule by default).
+  const std::vector<int> schedule = learning::ReverseSchedule(o.denoising_steps);
   const int threads = parallel::ResolveThreads(o.threads);
   // Seeds once per plan: above the target's top (the highest cloud point) and above the place.
   t0 = Clock::now();
@@ -231,11 +233,12 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
     t0 = Clock::now();
     parallel::ParallelFor(n, threads, [&](int i) {
       std::mt19937_64 noise(noise_seed[i]);
-      for (int k = K; k >= 1; --k) {
+      for (size_t j = 0; j < schedule.size(); ++j) {
+        const int k = schedule[j], k_next = j + 1 < schedule.size() ? schedule[j + 1] : 0;
         const auto t_net = Clock::now();
         learning::Vector6d V;
         if (denoiser) {
-          V = denoiser->Twist(problems[i].HandPose(0), k, o.stochastic ? &noise : nullptr);
+          V = denoiser->Twist(problems[i].HandPose(0), k, k_next, o.stochastic ? &noise : nullptr);
         } else {
           const std::lock_guard<std::mutex> lock(twist_field_mutex);
           const std::vector<learning::Vector6d> field = request.twist_field({problems[i].HandPose(0)}, k);

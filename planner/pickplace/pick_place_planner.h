@@ -70,7 +70,9 @@ struct PlannerOptions {
   std::uint64_t seed = 1;
   // diffusion
   int batch = 8;                     // candidates denoised together
-  int denoising_steps = learning::kDiffusionSteps;  // K (the network's schedule: <= kDiffusionSteps)
+  // Reverse steps over the network's K-step schedule, [1, K] (learning::ReverseSchedule): 25 takes
+  // every fourth k, a quarter of the steps at the SR of all 100 (docs/benchmarks.md, eighth session).
+  int denoising_steps = 25;
   int polish_iterations = 60;        // coupled QP steps after denoising, pick held, to converge the couplings
   double validness_threshold = 0.5;  // validness at the pick TCP voxel needed to survive
   double critic_threshold = 0.5;     // pose critic probability of the pick pose needed to survive

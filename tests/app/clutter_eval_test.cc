@@ -296,7 +296,29 @@ TEST(EvaluationConfig, ShardsAndFlagsAreChecked) {
          x.critic_threshold = 0.7;
        },
        "--critic-threshold"},
+      {[](workflows::EvaluationConfig& x) { x.denoising_steps = 50; }, "--denoising-steps"},  // diffusion only
+      {[](workflows::EvaluationConfig& x) {
+         x.planner = "diffusion";
+         x.denoising_steps = 101;
+       },
+       "--denoising-steps"},
+      {[](workflows::EvaluationConfig& x) {
+         x.planner = "diffusion";
+         x.denoising_steps = -3;
+       },
+       "--denoising-steps"},
       {[](workflows::EvaluationConfig& x) { x.out_dir.clear(); }, "--out"}};
+  // A diffusion step count: in the command, the label and the identity (absent when default).
+  {
+    workflows::EvaluationConfig e = c;
+    e.planner = "diffusion";
+    e.denoising_steps = 50;
+    EXPECT_NO_THROW(e.Validate());
+    EXPECT_NE(e.Command().find("--denoising-steps 50"), std::string::npos) << e.Command();
+    EXPECT_NE(e.Label().find("50 denoising steps"), std::string::npos) << e.Label();
+    EXPECT_EQ(workflows::ConfigFromJson(e.GroupIdentity(), "test").denoising_steps, 50);
+    EXPECT_FALSE(c.GroupIdentity().contains("denoising_steps"));
+  }
   // So is a diffusion critic threshold.
   workflows::EvaluationConfig d = c;
   d.planner = "diffusion";

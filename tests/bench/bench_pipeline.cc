@@ -5,7 +5,7 @@
 // scenario; cam_pick only, depth as millimetre PNG), so the figures reproduce without running an
 // evaluation. Each iteration plans every request of the scenario once; the counters are the
 // median and p95 of the per-request planner time (ms) and the plans found.
-// Args: {planner (0 diffusion, 1 baseline), scenario, threads}.
+// Args: {planner (0 diffusion, 1 baseline), scenario, threads, denoising steps (diffusion; 100 = every k)}.
 // Figures: docs/benchmarks.md.  Run: build/tests/twinpick_bench --benchmark_filter=Pipeline
 #include <benchmark/benchmark.h>
 
@@ -68,6 +68,7 @@ void BM_PipelineRecordedRequests(benchmark::State& state) {
   }
   workflows::PlanSceneOptions options;
   options.planner.threads = static_cast<int>(state.range(2));
+  options.planner.denoising_steps = static_cast<int>(state.range(3));
   double load_s = 0.0;
   std::string label;
   const auto networks = workflows::LoadPlannerNetworks(options, &load_s, &label);
@@ -100,10 +101,10 @@ void BM_PipelineRecordedRequests(benchmark::State& state) {
   for (const auto& [stage, sum_s] : stage_sum_s) state.counters["mean_" + stage + "_ms"] = 1e3 * sum_s / times_ms.size();
 }
 BENCHMARK(BM_PipelineRecordedRequests)
-    ->ArgNames({"planner", "scenario", "threads"})
-    ->Args({0, 1, 1})->Args({0, 1, 2})->Args({1, 1, 1})
-    ->Args({0, 2, 1})->Args({0, 2, 2})->Args({1, 2, 1})
-    ->Args({0, 3, 1})->Args({0, 3, 2})->Args({1, 3, 1})
+    ->ArgNames({"planner", "scenario", "threads", "steps"})
+    ->Args({0, 1, 1, 100})->Args({0, 1, 2, 100})->Args({0, 1, 1, 25})->Args({0, 1, 2, 25})->Args({1, 1, 1, 100})
+    ->Args({0, 2, 1, 100})->Args({0, 2, 2, 100})->Args({0, 2, 1, 25})->Args({0, 2, 2, 25})->Args({1, 2, 1, 100})
+    ->Args({0, 3, 1, 100})->Args({0, 3, 2, 100})->Args({0, 3, 1, 25})->Args({0, 3, 2, 25})->Args({1, 3, 1, 100})
     ->Iterations(3)
     ->Unit(benchmark::kMillisecond);
 

@@ -53,6 +53,56 @@ TEST(DiffusionProcess, ScheduleEndsAndStepFractions) {
   EXPECT_EQ(NoiseRotationStd_rad(0), 0.0);
 }
 
+TEST(DiffusionProcess, ReverseScheduleSpansTheKStepScheduleEvenly) {
+  // Every k for K steps; fewer steps: descending from K to >= 1, distinct, evenly spaced.
+  const std::vector<int> all = ReverseSchedule(kDiffusionSteps);
+  ASSERT_EQ(all.size(), static_cast<size_t>(kDiffusionSteps));
+  for (int j = 0; j < kDiffusionSteps; ++j) EXPECT_EQ(all[j], kDiffusionSteps - j);
+  EXPECT_EQ(ReverseSchedule(50).front(), 100);
+  EXPECT_EQ(ReverseSchedule(50)[1], 98);
+  EXPECT_EQ(ReverseSchedule(50).back(), 2);
+  EXPECT_EQ(ReverseSchedule(1), std::vector<int>{100});
+  for (const int n : {1, 7, 25, 33, 34, 99}) {
+    const std::vector<int> k = ReverseSchedule(n);
+    ASSERT_EQ(k.size(), static_cast<size_t>(n));
+    EXPECT_EQ(k.front(), kDiffusionSteps);
+    EXPECT_GE(k.back(), 1);
+    for (int j = 1; j < n; ++j) {
+      EXPECT_LT(k[j], k[j - 1]) << n;
+      EXPECT_LE(k[j - 1] - k[j], (kDiffusionSteps + n - 1) / n) << n;
+    }
+  }
+}
+
+TEST(DiffusionProcess, AStridedStepCoversTheSkippedSteps) {
+  // ReverseTwist(D, k, k - 1) is the one-step twist, noise included (same generator).
+  Vector6d D;
+  D << 0.3, -0.2, 0.1, 0.04, 0.02, -0.01;
+  std::mt19937_64 a(5), b(5);
+  EXPECT_EQ(ReverseTwist(D, 40, 39, &a), ReverseTwist(D, 40, &b));
+  // From k to k_next the fraction is 1 - s_next / s_k: the product of the skipped steps' (1 - f).
+  double remaining = 1.0;
+  for (int k = 40; k > 30; --k) remaining *= 1.0 - StepFraction(k);
+  EXPECT_NEAR(ReverseTwist(D, 40, 30, nullptr)[0], (1.0 - remaining) * D[0], 1e-12);
+  // To k_next = 0 the whole displacement, without noise.
+  std::mt19937_64 c(5);
+  EXPECT_EQ(ReverseTwist(D, 3, 0, &c), D);
+}
+
+TEST(DiffusionProcess, StridedExactReverseStepsFromNoiseLandOnTheGrasp) {
+  // With the exact displacement, 25 strided steps reach X_0 as the 100 single ones do.
+  std::mt19937_64 rng(4);
+  const Eigen::Vector3d c(0.5, 0.0, 0.15);
+  const Eigen::Isometry3d X0 = Pose(Eigen::Vector3d(0.48, -0.02, 0.07), UniformRotation(rng));
+  Eigen::Isometry3d X = SampleNoisePose(c, rng);
+  const std::vector<int> k = ReverseSchedule(25);
+  for (size_t j = 0; j < k.size(); ++j)
+    X = ApplyTwist(X, ReverseTwist(DisplacementToGrasp(X0, X), k[j], j + 1 < k.size() ? k[j + 1] : 0, &rng), 1.0);
+  EXPECT_LT((X.translation() - X0.translation()).norm(), 1e-9);
+  const Eigen::Matrix3d R = NearestSymmetricRotation(X0.linear(), X.linear());
+  EXPECT_LT(RotationLog(R * X.linear().transpose()).norm(), 1e-9);
+}
+
 TEST(DiffusionProcess, DisplacementUsesTheNearerSymmetricGrasp) {
   const Eigen::Matrix3d R0 = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitX()).toRotationMatrix();
   const Eigen::Isometry3d X0 = Pose(Eigen::Vector3d(0.1, 0, 0.05), R0);

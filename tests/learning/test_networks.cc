@@ -136,6 +136,12 @@ TEST(GraspNetworks, PoseDenoiserGivesTheBatchTwistsForEveryStepAndBin) {
   EXPECT_THROW(nets->MakeDenoiser(v, 3), twinpick::InputError);
   EXPECT_THROW(nets->MakeDenoiser(v, 0)->Twist(X[0], 0), twinpick::InputError);
   EXPECT_THROW(nets->MakeDenoiser(v, 0)->Twist(X[0], 101), twinpick::InputError);
+  // A strided step: the displacement the network predicts at k, scaled to reach k_next.
+  const auto denoiser = nets->MakeDenoiser(v, 1);
+  const Vector6d D = (1.0 / StepFraction(60)) * denoiser->Twist(X[2], 60);
+  EXPECT_LT((denoiser->Twist(X[2], 60, 56, nullptr) - ReverseTwist(D, 60, 56, nullptr)).norm(), 1e-6 * (1.0 + D.norm()));
+  EXPECT_THROW(denoiser->Twist(X[0], 60, 60, nullptr), twinpick::InputError);
+  EXPECT_THROW(denoiser->Twist(X[0], 60, -1, nullptr), twinpick::InputError);
 }
 
 TEST(GraspNetworks, OpenBlasWorkersFollowTheNetworkThreads) {

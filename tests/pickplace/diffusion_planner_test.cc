@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "known_grasp.h"
+#include "planner/learning/diffusion_process.h"
 #include "planner/learning/grasp_networks.h"
 #include "planner/pickplace/place_targets.h"
 #include "common/input_error.h"
@@ -46,6 +47,7 @@ class DiffusionPlannerTest : public ::testing::Test {
     const Eigen::Isometry3d X_g = grasp_->X_WH;
     r.twist_field = [X_g](const std::vector<Eigen::Isometry3d>& X, int k) { return testing::TwistsToward(X_g, X, k); };
     r.options.batch = 2;
+    r.options.denoising_steps = learning::kDiffusionSteps;  // the field's fixed gain is per step of all 100
     r.options.ablations.bin_conditioning = false;  // one pass: the field ignores bins
     return r;
   }
@@ -90,6 +92,30 @@ TEST_F(DiffusionPlannerTest, TwistFieldReachesTheKnownGraspAndPlansAnyYaw) {
   std::cout << "any-yaw: yaw " << Yaw(r.chosen.configs.X_WO_place) << " vs reference " << Yaw(ref) << ", total "
             << r.timings_s.at("total") << " s\n";
   for (const auto& [k, v] : r.timings_s) std::cout << "  " << k << " " << v << "\n";
+}
+
+TEST_F(DiffusionPlannerTest, AShorterReverseProcessStepsThroughTheWholeSchedule) {
+  // denoising_steps = 25: each candidate asks for the twist at k = 100, 96, ..., 4 (ReverseSchedule),
+  // not at k = 25 .. 1, and still ends on the known grasp.
+  PickPlaceRequest r = Request();
+  r.options.denoising_steps = 25;
+  r.options.threads = 1;  // the candidates one after the other: the calls in schedule order
+  const Eigen::Isometry3d X_g = grasp_->X_WH;
+  std::vector<int> k_asked;
+  r.twist_field = [&](const std::vector<Eigen::Isometry3d>& X, int k) {
+    k_asked.push_back(k);
+    return testing::TwistsToward(X_g, X, k);
+  };
+  const PickPlaceResult res = DiffusionPlanner().Plan(r);
+  ASSERT_EQ(k_asked.size(), static_cast<size_t>(25 * r.options.batch));
+  const std::vector<int> schedule = learning::ReverseSchedule(25);
+  EXPECT_EQ(std::vector<int>(k_asked.begin(), k_asked.begin() + 25), schedule);
+  EXPECT_EQ(schedule.front(), 100);
+  EXPECT_EQ(schedule.back(), 4);
+  ASSERT_TRUE(res.ok) << ToString(res.failure) << ": " << res.message;
+  EXPECT_LT((res.chosen.X_WH_pick.translation() - grasp_->X_WH.translation()).norm(), 0.01);
+  r.options.denoising_steps = 0;
+  EXPECT_THROW(DiffusionPlanner().Plan(r), twinpick::InputError);
 }
 
 TEST_F(DiffusionPlannerTest, SinglePoseKeepsTheGivenYawAndAnyYawFreesIt) {

@@ -106,6 +106,7 @@ PlanSceneOptions EvalPlanOptions(const EvaluationConfig& config) {
   options.planner.ablations.hand_region_defer = !config.no_hand_region_defer;
   if (config.ff_threshold >= 0.0) options.planner.ff_quality_threshold = config.ff_threshold;
   if (config.critic_threshold >= 0.0) options.planner.critic_threshold = config.critic_threshold;
+  if (config.denoising_steps > 0) options.planner.denoising_steps = config.denoising_steps;
   options.sensors.depth_noise = config.depth_noise;
   options.sensors.pose_error = twin::ParsePoseErrorModel(config.pose_error);
   options.planner.threads = config.threads;
@@ -203,6 +204,13 @@ void EvaluationConfig::Validate() const {
     if (!(critic_threshold >= 0.0 && critic_threshold <= 1.0))
       throw twinpick::InputError("--critic-threshold", "critic_threshold", "must be in [0, 1]");
   }
+  if (denoising_steps != 0) {
+    if (planner != "diffusion")
+      throw twinpick::InputError("--denoising-steps", "planner", "applies to --planner diffusion only (got " + planner + ")");
+    if (denoising_steps < 1 || denoising_steps > planner::learning::kDiffusionSteps)
+      throw twinpick::InputError("--denoising-steps", "denoising_steps",
+                                 "must be in [1, " + std::to_string(planner::learning::kDiffusionSteps) + "]");
+  }
   if (preplace_refine && record)
     throw twinpick::InputError("--preplace-refine", "record", "cannot be combined with --record (no video of a split execution)");
   if (!catalog.empty() && twin::LoadObjectsArgument(catalog).eval.empty())
@@ -224,6 +232,7 @@ nlohmann::json EvaluationConfig::GroupIdentity() const {
   if (!catalog.empty()) j["catalog"] = catalog;
   if (ff_threshold >= 0.0) j["ff_threshold"] = ff_threshold;
   if (critic_threshold >= 0.0) j["critic_threshold"] = critic_threshold;
+  if (denoising_steps > 0) j["denoising_steps"] = denoising_steps;
   if (validate_trials > 0)
     j["validate"] = {{"trials", validate_trials}, {"min_success", validate_min_success}, {"max_plans", validate_max_plans}};
   return j;
@@ -260,6 +269,7 @@ std::string EvaluationConfig::Label() const {
   if (no_hand_region_defer) s += ", no hand-region defer";
   if (ff_threshold >= 0.0) s += ", FF threshold " + ThresholdText(ff_threshold);
   if (critic_threshold >= 0.0) s += ", critic threshold " + ThresholdText(critic_threshold);
+  if (denoising_steps > 0) s += ", " + std::to_string(denoising_steps) + " denoising steps";
   if (!weights.empty()) s += ", weights " + fs::path(weights).filename().string();
   if (preplace_refine) s += ", pre-place refinement";
   if (validate_trials > 0) s += ", validated before execution (" + std::to_string(validate_trials) + " runs)";
@@ -294,6 +304,7 @@ std::string EvaluationConfig::Command() const {
   if (!catalog.empty()) c << " --objects " << catalog;
   if (ff_threshold >= 0.0) c << " --ff-threshold " << ff_threshold;
   if (critic_threshold >= 0.0) c << " --critic-threshold " << critic_threshold;
+  if (denoising_steps > 0) c << " --denoising-steps " << denoising_steps;
   if (validate_trials > 0)
     c << " --validate-trials " << validate_trials << " --validate-min-success " << validate_min_success << " --max-validations "
       << validate_max_plans;
@@ -325,6 +336,7 @@ EvaluationConfig ConfigFromJson(const nlohmann::json& j, const std::string& sour
     c.catalog = j.value("catalog", std::string());
     c.ff_threshold = j.value("ff_threshold", -1.0);
     c.critic_threshold = j.value("critic_threshold", -1.0);
+    c.denoising_steps = j.value("denoising_steps", 0);
     if (j.contains("validate")) {
       c.validate_trials = j.at("validate").at("trials").get<int>();
       c.validate_min_success = j.at("validate").at("min_success").get<double>();

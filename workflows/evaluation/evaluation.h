@@ -52,6 +52,7 @@ struct EvaluationConfig {
   int validate_max_plans = 4;
   double ff_threshold = -1.0;      // baseline: the FF detector's quality threshold (-1: the planner's default)
   double critic_threshold = -1.0;  // diffusion: the pose critic's probability a survivor needs (-1: the planner's default)
+  int denoising_steps = 0;         // diffusion: reverse steps over the K-step schedule, [1, K] (0: the planner's default)
 
   void Validate() const;          // throws twinpick::InputError naming the flag and the allowed range
   bool OwnsScene(int k) const { return k % shard_count == shard_index; }

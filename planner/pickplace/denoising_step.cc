@@ -52,9 +52,11 @@ diffik::PickPlaceConfigurations DenoisingProblem::Configurations() const {
   return out;
 }
 
-qp::QpStatus DenoisingProblem::StepTwist(const Vector6d& V_W) {
+qp::QpStatus DenoisingProblem::StepTwist(const Vector6d& V_W, double joint_step_scale) {
+  if (!(joint_step_scale > 0.0) || !std::isfinite(joint_step_scale))
+    throw twinpick::InputError("DenoisingProblem::StepTwist", "joint_step_scale", "must be finite and > 0");
   ++steps_;
-  const qp::QpStatus s = Solve(Mode::kTwist, V_W, Eigen::Isometry3d::Identity());
+  const qp::QpStatus s = Solve(Mode::kTwist, V_W, Eigen::Isometry3d::Identity(), joint_step_scale);
   if (s != qp::QpStatus::kOptimal) ++failed_steps_;
   return s;
 }
@@ -84,7 +86,8 @@ diffik::PickPlaceErrors DenoisingProblem::Polish(int max_iterations) {
   return e;
 }
 
-qp::QpStatus DenoisingProblem::Solve(Mode mode, const Vector6d& V_W, const Eigen::Isometry3d& X_hold) {
+qp::QpStatus DenoisingProblem::Solve(Mode mode, const Vector6d& V_W, const Eigen::Isometry3d& X_hold,
+                                     double joint_step_scale) {
   const bool projection = mode == Mode::kProjection;
   const diffik::PickPlaceLinearisation lin = diffik::Linearise(kin_, q_rad_);
   qp::QpProblem& p = qp_;
@@ -102,7 +105,7 @@ qp::QpStatus DenoisingProblem::Solve(Mode mode, const Vector6d& V_W, const Eigen
   for (int k = 0; k < 6; ++k) {
     diffik::AddPostureAndDamping(q_rad_[k], projection ? q_rad_[k] : q_posture_rad_[k], options_, 7 * k, &p.H, &p.g);
     Vector7d lb, ub;
-    diffik::JointStepBounds(kin_, q_rad_[k], options_.max_joint_step_rad, &lb, &ub);
+    diffik::JointStepBounds(kin_, q_rad_[k], joint_step_scale * options_.max_joint_step_rad, &lb, &ub);
     p.lb.segment<7>(7 * k) = lb;
     p.ub.segment<7>(7 * k) = ub;
   }

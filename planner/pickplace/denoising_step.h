@@ -36,8 +36,10 @@ class DenoisingProblem {
                    const diffik::PickPlaceSpec& spec, const Vector7d& q_pick_rad, const Vector7d& q_place_rad,
                    const diffik::DiffIkOptions& options);
 
-  // One coupled QP with the pick TCP following V_W (world [w; v]) for options.dt_s.
-  qp::QpStatus StepTwist(const Vector6d& V_W);
+  // One coupled QP with the pick TCP following V_W (world [w; v]) for options.dt_s; the joint step
+  // bound is options.max_joint_step_rad x joint_step_scale (a step of a shorter reverse schedule
+  // stands for several of the K-step one: the same joint speed per step of the schedule).
+  qp::QpStatus StepTwist(const Vector6d& V_W, double joint_step_scale = 1.0);
   // One coupled QP holding the pick TCP at X_hold (frame task), followed by a projection QP onto
   // the couplings (damping only, full correction).
   qp::QpStatus StepHold(const Eigen::Isometry3d& X_hold);
@@ -66,7 +68,7 @@ class DenoisingProblem {
 
  private:
   enum class Mode { kTwist, kHold, kProjection };
-  qp::QpStatus Solve(Mode mode, const Vector6d& V_W, const Eigen::Isometry3d& X_hold);
+  qp::QpStatus Solve(Mode mode, const Vector6d& V_W, const Eigen::Isometry3d& X_hold, double joint_step_scale = 1.0);
 
   const kinematics::ArmKinematics& kin_;
   const kinematics::CollisionModel* collision_;

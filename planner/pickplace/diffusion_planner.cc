@@ -245,7 +245,9 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
           V = field.empty() ? learning::Vector6d::Zero() : field[0];
         }
         network_s[i] += Since(t_net);
-        problems[i].StepTwist(V);
+        // A step from k to k_next stands for k - k_next steps of the K-step schedule: as much joint
+        // motion as those would allow (docs/diffusion.md, "Fewer reverse steps").
+        problems[i].StepTwist(V, static_cast<double>(k - k_next));
       }
     });
     result.timings_s["denoising"] += Since(t0);

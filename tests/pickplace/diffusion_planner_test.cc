@@ -96,7 +96,8 @@ TEST_F(DiffusionPlannerTest, TwistFieldReachesTheKnownGraspAndPlansAnyYaw) {
 
 TEST_F(DiffusionPlannerTest, AShorterReverseProcessStepsThroughTheWholeSchedule) {
   // denoising_steps = 25: each candidate asks for the twist at k = 100, 96, ..., 4 (ReverseSchedule),
-  // not at k = 25 .. 1, and still ends on the known grasp.
+  // not at k = 25 .. 1, and a field of the network's form (the step's share 1 - s_{k-4} / s_k of the
+  // displacement to the pre-grasp, then to the grasp) still ends on the known grasp.
   PickPlaceRequest r = Request();
   r.options.denoising_steps = 25;
   r.options.threads = 1;  // the candidates one after the other: the calls in schedule order
@@ -104,7 +105,10 @@ TEST_F(DiffusionPlannerTest, AShorterReverseProcessStepsThroughTheWholeSchedule)
   std::vector<int> k_asked;
   r.twist_field = [&](const std::vector<Eigen::Isometry3d>& X, int k) {
     k_asked.push_back(k);
-    return testing::TwistsToward(X_g, X, k);
+    const double share = 1.0 - static_cast<double>(std::max(0, k - 4)) / k;
+    std::vector<learning::Vector6d> V = testing::TwistsToward(X_g, X, k);  // 0.2 x the displacement
+    for (learning::Vector6d& v : V) v *= share / 0.2;
+    return V;
   };
   const PickPlaceResult res = DiffusionPlanner().Plan(r);
   ASSERT_EQ(k_asked.size(), static_cast<size_t>(25 * r.options.batch));

@@ -139,6 +139,7 @@ TEST(RefinePlace, ResolvesThePlaceForANewInHandPoseWithThePickKept) {
   const Eigen::Isometry3d X_g = g->X_WH;
   r.twist_field = [X_g](const std::vector<Eigen::Isometry3d>& X, int k) { return testing::TwistsToward(X_g, X, k); };
   r.options.batch = 2;
+  r.options.denoising_steps = learning::kDiffusionSteps;  // the field's fixed gain is per step of all 100
   r.options.ablations.bin_conditioning = false;
   const PickPlaceResult plan = DiffusionPlanner().Plan(r);
   ASSERT_TRUE(plan.ok) << plan.message;

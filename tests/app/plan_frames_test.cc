@@ -26,7 +26,11 @@ class PlanFramesTest : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = fs::temp_directory_path() / ("twinpick_frames_" + std::to_string(::getpid()));
     fs::create_directories(dir_);
-    const RunResult r = RunTwinpick("scene --scenario 1 --seed 1 --depth-noise kinect --pose-error default --out " +
+    // One frame and one draw of the planner: the SR over many is `eval`'s (docs/results.md). Seed 1's
+    // frame, used until the 25-step planner (2026-12-21), now gets a plan that drops the object in
+    // transport (one of the planner's ~9 % failures in S1; eval's own draws place it); seed 2's is
+    // placed.
+    const RunResult r = RunTwinpick("scene --scenario 1 --seed 2 --depth-noise kinect --pose-error default --out " +
                                     (dir_ / "frames").string());
     ASSERT_EQ(r.exit_code, 0) << r.output;
   }

@@ -308,27 +308,28 @@ TEST(EvaluationConfig, ShardsAndFlagsAreChecked) {
        },
        "--denoising-steps"},
       {[](workflows::EvaluationConfig& x) { x.out_dir.clear(); }, "--out"}};
-  // A diffusion step count: in the command, the label and the identity (absent when default).
-  {
-    workflows::EvaluationConfig e = c;
-    e.planner = "diffusion";
-    e.denoising_steps = 50;
-    EXPECT_NO_THROW(e.Validate());
-    EXPECT_NE(e.Command().find("--denoising-steps 50"), std::string::npos) << e.Command();
-    EXPECT_NE(e.Label().find("50 denoising steps"), std::string::npos) << e.Label();
-    EXPECT_EQ(workflows::ConfigFromJson(e.GroupIdentity(), "test").denoising_steps, 50);
-    EXPECT_FALSE(c.GroupIdentity().contains("denoising_steps"));
-  }
+  // A set option is valid and shows in the command, the label and the identity (absent when at its
+  // default); returns the configuration read back from that identity.
+  const auto expect_recorded = [&c](const workflows::EvaluationConfig& x, const std::string& flag,
+                                    const std::string& label, const std::string& key) {
+    EXPECT_NO_THROW(x.Validate()) << flag;
+    EXPECT_NE(x.Command().find(flag), std::string::npos) << x.Command();
+    EXPECT_NE(x.Label().find(label), std::string::npos) << x.Label();
+    EXPECT_FALSE(c.GroupIdentity().contains(key)) << key;
+    return workflows::ConfigFromJson(x.GroupIdentity(), "test");
+  };
+  // A diffusion step count.
+  workflows::EvaluationConfig e = c;
+  e.planner = "diffusion";
+  e.denoising_steps = 50;
+  EXPECT_EQ(expect_recorded(e, "--denoising-steps 50", "50 denoising steps", "denoising_steps").denoising_steps, 50);
   // So is a diffusion critic threshold.
   workflows::EvaluationConfig d = c;
   d.planner = "diffusion";
   d.critic_threshold = 0.85;
-  EXPECT_NO_THROW(d.Validate());
-  EXPECT_NE(d.Command().find("--critic-threshold 0.85"), std::string::npos) << d.Command();
-  EXPECT_NE(d.Label().find("critic threshold 0.85"), std::string::npos) << d.Label();
-  EXPECT_EQ(workflows::ConfigFromJson(d.GroupIdentity(), "test").critic_threshold, 0.85);
-  EXPECT_FALSE(c.GroupIdentity().contains("critic_threshold"));
-  // The hand-region ablations likewise: in the command, the label and the identity (absent when off).
+  EXPECT_EQ(expect_recorded(d, "--critic-threshold 0.85", "critic threshold 0.85", "critic_threshold").critic_threshold,
+            0.85);
+  // The hand-region ablations likewise.
   struct Ablation {
     bool workflows::EvaluationConfig::*field;
     const char* flag;
@@ -343,22 +344,15 @@ TEST(EvaluationConfig, ShardsAndFlagsAreChecked) {
     workflows::EvaluationConfig x = c;
     x.planner = "diffusion";
     x.*a.field = true;
-    EXPECT_NO_THROW(x.Validate()) << a.flag;
-    EXPECT_NE(x.Command().find(a.flag), std::string::npos) << x.Command();
-    EXPECT_NE(x.Label().find(a.label), std::string::npos) << x.Label();
-    EXPECT_TRUE(workflows::ConfigFromJson(x.GroupIdentity(), "test").*a.field) << a.flag;
-    EXPECT_FALSE(c.GroupIdentity().contains(a.key)) << a.key;
+    EXPECT_TRUE(expect_recorded(x, a.flag, a.label, a.key).*a.field) << a.flag;
   }
   // A baseline threshold is part of the command, the identity and the label, and survives the JSON.
   workflows::EvaluationConfig b = c;
   b.planner = "baseline";
   b.ff_threshold = 0.7;
-  EXPECT_NO_THROW(b.Validate());
-  EXPECT_NE(b.Command().find("--ff-threshold 0.7"), std::string::npos) << b.Command();
   EXPECT_EQ(b.GroupIdentity().at("ff_threshold").get<double>(), 0.7);
-  EXPECT_FALSE(c.GroupIdentity().contains("ff_threshold"));  // the default keeps old checkpoints' identity
-  EXPECT_NE(b.Label().find("FF threshold 0.7"), std::string::npos) << b.Label();
-  EXPECT_EQ(workflows::ConfigFromJson(b.GroupIdentity(), "test").ff_threshold, 0.7);
+  // (its absence at the default keeps old checkpoints' identity)
+  EXPECT_EQ(expect_recorded(b, "--ff-threshold 0.7", "FF threshold 0.7", "ff_threshold").ff_threshold, 0.7);
   for (const auto& [change, flag] : bad) {
     workflows::EvaluationConfig x = c;
     change(x);

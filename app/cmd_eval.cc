@@ -32,8 +32,8 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--max-objects", config->max_objects, "most objects per scene, in [--min-objects, 5]")->capture_default_str();
   cmd->add_option("--shard", *shard, "i/N: this run does the scenes k with k % N == i")->capture_default_str();
   cmd->add_option("--threads", config->threads,
-                  "diffusion planner's candidate threads, 0 = all cores (results do not depend on it; give 1 to each "
-                  "of several shards run side by side)")
+                  "perception planners' threads (diffusion: the candidates; both: the perception stage), 0 = all "
+                  "cores (results do not depend on it; give 1 to each of several shards run side by side)")
       ->capture_default_str();
   cmd->add_option("--out", config->out_dir,
                   "results folder (default: recordings/eval_<planner>_s<N>_seed<S>_n<M>[_shard<i>of<N>])");

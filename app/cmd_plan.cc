@@ -21,7 +21,8 @@ struct PlanFlags {
   std::string planner = "oracle", scene, frames, out, depth_noise = "none", pose_error = "none";
   int scenario = 1;
   std::uint64_t seed = 0;
-  int threads = 0;  // candidate threads of the diffusion planner (0 = all cores)
+  int threads = 0;  // perception planners' threads (0 = all cores)
+  int denoising_steps = 0;  // diffusion: reverse steps over the K-step schedule (0: the planner's default)
   PlanValidationOptions validation;  // --validate (with --frames)
   std::string uncertainty;
 };
@@ -47,8 +48,12 @@ void RegisterPlanCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--pose-error", flags->pose_error, "perception planners: none, default or MM,YAW_DEG,TILT_DEG")
       ->capture_default_str();
   cmd->add_option("--threads", flags->threads,
-                  "diffusion planner: threads for the candidates, 0 = all cores (the plan is the same for any count)")
+                  "perception planners: threads (diffusion: the candidates; both: the perception stage), 0 = all cores (the "
+                  "plan is the same for any count)")
       ->capture_default_str();
+  cmd->add_option("--denoising-steps", flags->denoising_steps,
+                  "diffusion planner: reverse steps over the network's 100-step schedule, [1, 100] (default: the "
+                  "planner's; docs/benchmarks.md)");
   cmd->add_option("--out", flags->out, "plan file to write")->required();
   cmd->add_flag("--validate", flags->validation.enabled,
                 "with --frames: return the first candidate plan that passes a Monte Carlo in the perceived twin (docs/validation.md)");
@@ -61,6 +66,19 @@ void RegisterPlanCommand(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("--uncertainty", flags->uncertainty, "--validate: the cell's uncertainty JSON (default: documented defaults)");
   cmd->callback([flags, &exit_code]() {
+    // The planner's options from the flags, checked before anything runs.
+    planner::pickplace::PlannerOptions planner_options;
+    planner_options.threads = flags->threads;
+    if (flags->denoising_steps != 0) {
+      if (flags->planner != "diffusion")
+        throw twinpick::InputError("--denoising-steps", "planner",
+                                   "applies to --planner diffusion only (got " + flags->planner + ")");
+      if (flags->denoising_steps < 1 || flags->denoising_steps > planner::learning::kDiffusionSteps)
+        throw twinpick::InputError("--denoising-steps", "denoising_steps",
+                                   "must be in [1, " + std::to_string(planner::learning::kDiffusionSteps) + "], got " +
+                                       std::to_string(flags->denoising_steps));
+      planner_options.denoising_steps = flags->denoising_steps;
+    }
     ScenePlan plan;
     if (!flags->frames.empty()) {
       if (!flags->scene.empty()) throw twinpick::InputError("--frames", "frames", "give --frames or --scene, not both");
@@ -70,7 +88,8 @@ void RegisterPlanCommand(CLI::App& app, int& exit_code) {
         flags->validation.monte_carlo.uncertainty = twin::LoadUncertaintyModel(flags->uncertainty);
         flags->validation.monte_carlo.uncertainty_source = flags->uncertainty;
       }
-      plan = PlanFromFrames(flags->planner, flags->scenario, flags->frames, flags->threads, flags->validation, &std::cerr);
+      plan = PlanFromFrames(flags->planner, flags->scenario, flags->frames, planner_options, flags->validation,
+                            &std::cerr);
     } else {
       if (flags->validation.enabled)
         throw twinpick::InputError("--validate", "validate", "validates in the perceived twin of a frames folder: give --frames");
@@ -84,7 +103,7 @@ void RegisterPlanCommand(CLI::App& app, int& exit_code) {
         scene = twin::GenerateScene(flags->scenario, flags->seed, catalog, twin::MjcfDir());
       }
       PlanSceneOptions options;
-      options.planner.threads = flags->threads;
+      options.planner = planner_options;
       options.planner.Validate();
       options.sensors.depth_noise = flags->depth_noise;
       options.sensors.pose_error = twin::ParsePoseErrorModel(flags->pose_error);

@@ -69,7 +69,7 @@ std::vector<float> TorchGraspNetworks::PoseValidness(const DetectorVolumes& volu
   return p;
 }
 
-void DecodeHeads(const torch::Tensor& logits40, const torch::Tensor& embedding, DetectorVolumes* out) {
+void DecodeHeads(const torch::Tensor& logits40, DetectorVolumes* out) {
   // logits40: [7, n] contiguous float; per voxel: sigmoid, scaled GRS, normalised quaternion, width.
   const torch::Tensor l = logits40.contiguous();
   const int64_t n = l.size(1);
@@ -88,26 +88,37 @@ void DecodeHeads(const torch::Tensor& logits40, const torch::Tensor& embedding, 
     out->width_m[i] = std::clamp(static_cast<float>(kWidthScale_m) * v[kHeadWidth * n + i], 0.0f,
                                  static_cast<float>(kWidthScale_m));
   }
-  const torch::Tensor e = embedding.contiguous();
-  out->scene_embedding.assign(e.data_ptr<float>(), e.data_ptr<float>() + e.numel());
 }
 
-DetectorVolumes TorchGraspNetworks::Detect(const perception::TsdfGrid& scene, const perception::TsdfGrid& target) const {
+DetectorVolumes TorchGraspNetworks::DetectEncoder(const perception::TsdfGrid& scene,
+                                                  const perception::TsdfGrid& target) const {
   CheckGrid(scene, "scene");
   CheckGrid(target, "target");
   if ((scene.origin_W_m - target.origin_W_m).norm() > 1e-9)
     throw twinpick::InputError("Detect", "target.origin_W_m", "must equal the scene grid's origin (same cube)");
   torch::NoGradGuard no_grad;
-  const DetectorOutput raw = model_->detector->forward(VolumesTensor(scene.values, target.values));
-  const torch::Tensor logits40 = UpsampleHeads(raw.logits20);
+  const torch::Tensor bottleneck = model_->detector->Encode(VolumesTensor(scene.values, target.values)).contiguous();
+  const torch::Tensor embedding = model_->detector->Embed(bottleneck).contiguous();
   DetectorVolumes out;
   out.side = scene.side;
   out.origin_W_m = scene.origin_W_m;
   out.voxel_m = scene.voxel_m;
-  DecodeHeads(logits40[0].reshape({kHeadChannels, -1}), raw.embedding[0], &out);
+  out.scene_embedding.assign(embedding.data_ptr<float>(), embedding.data_ptr<float>() + embedding.numel());
+  out.bottleneck.assign(bottleneck.data_ptr<float>(), bottleneck.data_ptr<float>() + bottleneck.numel());
   out.scene_tsdf = scene.values;
   out.target_tsdf = target.values;
   return out;
+}
+
+void TorchGraspNetworks::DetectHeads(DetectorVolumes* volumes) const {
+  if (volumes == nullptr || static_cast<int>(volumes->bottleneck.size()) != kDetectorBottleneckSize)
+    throw twinpick::InputError("DetectHeads", "volumes.bottleneck",
+                               "must hold " + std::to_string(kDetectorBottleneckSize) + " values (from DetectEncoder)");
+  torch::NoGradGuard no_grad;
+  const torch::Tensor bottleneck =
+      torch::from_blob(volumes->bottleneck.data(), {1, kDetectorBottleneckChannels, kDetectorBottleneckSide, kDetectorBottleneckSide, kDetectorBottleneckSide}, torch::kFloat);
+  const torch::Tensor logits40 = UpsampleHeads(model_->detector->Heads(bottleneck));
+  DecodeHeads(logits40[0].reshape({kHeadChannels, -1}), volumes);
 }
 
 Eigen::VectorXf ConditionVector(const DetectorVolumes& volumes, int grs_bin, bool bin_conditioning) {

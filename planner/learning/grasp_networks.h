@@ -26,6 +26,10 @@ using Vector6d = Eigen::Matrix<double, 6, 1>;
 inline constexpr int kModelFormatVersion = 1;
 inline constexpr int kDiffusionSteps = 100;   // K
 inline constexpr int kSceneEmbeddingSize = 128;
+// The detector encoder's output: 64 channels over 5^3 voxels (the 40^3 input halved three times).
+inline constexpr int kDetectorBottleneckChannels = 64, kDetectorBottleneckSide = 5;
+inline constexpr int kDetectorBottleneckSize =
+    kDetectorBottleneckChannels * kDetectorBottleneckSide * kDetectorBottleneckSide * kDetectorBottleneckSide;
 
 // The encoder's per-voxel outputs (side^3 each, TsdfGrid's index order) and the scene embedding.
 struct DetectorVolumes {
@@ -38,6 +42,7 @@ struct DetectorVolumes {
   std::vector<float> width_m;         // opening [m]
   std::vector<float> scene_embedding; // kSceneEmbeddingSize
   std::vector<float> scene_tsdf, target_tsdf;  // the input volumes (side^3 each; the pose critic probes them)
+  std::vector<float> bottleneck;      // the encoder's features, kDetectorBottleneckSize (DetectHeads' input)
   Eigen::Vector3d Centre_W() const { return origin_W_m + Eigen::Vector3d::Constant(0.5 * side * voxel_m); }
 };
 
@@ -78,9 +83,19 @@ class GraspNetworks {
   static std::unique_ptr<GraspNetworks> CreateUntrained(std::uint64_t seed);
   virtual ~GraspNetworks() = default;
 
-  // Encoder + FF heads + scene embedding. Throws twinpick::InputError when the grids are not
-  // side^3 on the same cube.
-  virtual DetectorVolumes Detect(const perception::TsdfGrid& scene, const perception::TsdfGrid& target) const = 0;
+  // Encoder + FF heads + scene embedding: DetectEncoder, then DetectHeads. Throws
+  // twinpick::InputError when the grids are not side^3 on the same cube.
+  DetectorVolumes Detect(const perception::TsdfGrid& scene, const perception::TsdfGrid& target) const {
+    DetectorVolumes v = DetectEncoder(scene, target);
+    DetectHeads(&v);
+    return v;
+  }
+  // The encoder alone (a tenth of Detect): the cube, the input volumes, the scene embedding (all
+  // that MakeDenoiser and SampleInitialPoses need) and the bottleneck; the head volumes stay empty.
+  virtual DetectorVolumes DetectEncoder(const perception::TsdfGrid& scene, const perception::TsdfGrid& target) const = 0;
+  // The decoder and FF heads from volumes->bottleneck: fills validness, grs_N, quat_wxyz, width_m
+  // (the same values as Detect). Throws twinpick::InputError when the bottleneck is missing.
+  virtual void DetectHeads(DetectorVolumes* volumes) const = 0;
 
   // Denoising twists for a batch of hand poses at step k in [1, kDiffusionSteps] (k = K: pure
   // noise, k = 1: the last step), conditioned on a GRS bin in [0, kNumGrsBins) or -1 (no bin). With

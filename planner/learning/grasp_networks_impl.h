@@ -16,7 +16,8 @@ class TorchGraspNetworks final : public GraspNetworks {
  public:
   TorchGraspNetworks(GraspModel model, ModelInfo info);
 
-  DetectorVolumes Detect(const perception::TsdfGrid& scene, const perception::TsdfGrid& target) const override;
+  DetectorVolumes DetectEncoder(const perception::TsdfGrid& scene, const perception::TsdfGrid& target) const override;
+  void DetectHeads(DetectorVolumes* volumes) const override;
   std::vector<Vector6d> DenoisingTwists(const DetectorVolumes& volumes, const std::vector<Eigen::Isometry3d>& X_WH,
                                         int k, int grs_bin, std::mt19937_64* noise) const override;
   std::unique_ptr<PoseDenoiser> MakeDenoiser(const DetectorVolumes& volumes, int grs_bin) const override;
@@ -41,8 +42,8 @@ class TorchGraspNetworks final : public GraspNetworks {
   ModelInfo info_;
 };
 
-// Decodes the 40^3 head logits [7, 40^3] (batch element taken) into DetectorVolumes fields.
-void DecodeHeads(const torch::Tensor& logits40, const torch::Tensor& embedding, DetectorVolumes* out);
+// Decodes the 40^3 head logits [7, 40^3] (batch element taken) into DetectorVolumes' head fields.
+void DecodeHeads(const torch::Tensor& logits40, DetectorVolumes* out);
 // The 7 decoded head values at storage index `voxel` of volumes (validness, GRS / 10 N, quaternion,
 // width / 0.085 m): the critic's head features; zeros for voxel -1.
 void HeadFeaturesAt(const DetectorVolumes& volumes, int voxel, float* out7);

@@ -86,20 +86,29 @@ DetectorNetImpl::DetectorNetImpl() {
 }
 
 DetectorOutput DetectorNetImpl::forward(const torch::Tensor& volumes) {
+  const torch::Tensor bottleneck = Encode(volumes);
+  return {Heads(bottleneck), Embed(bottleneck)};
+}
+
+torch::Tensor DetectorNetImpl::Encode(const torch::Tensor& volumes) {
   // Encoder 40 -> 20 -> 10 -> 5.
   torch::Tensor x = torch::relu(Conv3d(volumes, w_[0], b_[0], 2, 2));
   x = torch::relu(Conv3d(x, w_[1], b_[1], 2, 1));
-  const torch::Tensor bottleneck = torch::relu(Conv3d(x, w_[2], b_[2], 2, 1));
-  // Decoder 5 -> 10 -> 20 (nearest upsample + conv, parity-folded).
-  x = torch::relu(Conv3d(bottleneck, w_[3], b_[3], 1, 1));
+  return torch::relu(Conv3d(x, w_[2], b_[2], 2, 1));
+}
+
+torch::Tensor DetectorNetImpl::Heads(const torch::Tensor& bottleneck) {
+  // Decoder 5 -> 10 -> 20 (nearest upsample + conv, parity-folded), then the 1x1 heads.
+  torch::Tensor x = torch::relu(Conv3d(bottleneck, w_[3], b_[3], 1, 1));
   x = torch::relu(UpsampleConvParity(x, w_[4], b_[4]));
   x = torch::relu(UpsampleConvParity(x, w_[5], b_[5]));
-  DetectorOutput out;
-  out.logits20 = torch::conv3d(x, w_[7], b_[7]);
+  return torch::conv3d(x, w_[7], b_[7]);
+}
+
+torch::Tensor DetectorNetImpl::Embed(const torch::Tensor& bottleneck) {
   // The k5 valid convolution over the 5^3 bottleneck is a linear map of the flattened volume (a GEMM
   // is much faster than LibTorch's 3D convolution backward here).
-  out.embedding = torch::addmm(b_[6], bottleneck.flatten(1), w_[6].view({w_[6].size(0), -1}).t());
-  return out;
+  return torch::addmm(b_[6], bottleneck.flatten(1), w_[6].view({w_[6].size(0), -1}).t());
 }
 
 std::vector<torch::Tensor> DetectorNetImpl::HeadParameters() { return {w_[7], b_[7]}; }

@@ -44,7 +44,10 @@ struct DetectorOutput {
 class DetectorNetImpl : public torch::nn::Module {
  public:
   DetectorNetImpl();
-  DetectorOutput forward(const torch::Tensor& volumes);   // [B, 2, 40, 40, 40]
+  DetectorOutput forward(const torch::Tensor& volumes);   // [B, 2, 40, 40, 40]: Heads and Embed of Encode
+  torch::Tensor Encode(const torch::Tensor& volumes);     // -> the bottleneck [B, 64, 5, 5, 5]
+  torch::Tensor Heads(const torch::Tensor& bottleneck);   // -> logits20
+  torch::Tensor Embed(const torch::Tensor& bottleneck);   // -> embedding
   std::vector<torch::Tensor> HeadParameters();            // the FF heads only
  private:
   torch::Tensor AddConv(const std::string& name, int in, int out, int k);

@@ -14,4 +14,11 @@ int ResolveThreads(int requested);
 // threads <= 1 (or n <= 1) runs everything on the calling thread.
 void ParallelFor(int n, int threads, const std::function<void(int i)>& task);
 
+// As ParallelFor, with one more job for the calling thread: it runs caller_task first while the
+// workers start on the tasks, then takes tasks too (one thread: caller_task, then the tasks in
+// order). For work that wants the caller's warm thread state (LibTorch's). An exception from
+// caller_task wins over the tasks'.
+void ParallelForBeside(const std::function<void()>& caller_task, int n, int threads,
+                       const std::function<void(int i)>& task);
+
 }  // namespace twinpick::planner::parallel

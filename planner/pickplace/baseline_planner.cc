@@ -7,6 +7,7 @@
 #include "planner/grasp/ff_detection.h"
 #include "planner/pickplace/initial_configurations.h"
 #include "planner/pickplace/place_targets.h"
+#include "planner/parallel/parallel_for.h"
 #include "planner/pickplace/planning_world.h"
 
 namespace twinpick::planner::pickplace {
@@ -111,16 +112,15 @@ PickPlaceResult BaselinePlanner::Plan(const PickPlaceRequest& request) const {
   const auto t_start = Clock::now();
   PickPlaceResult result;
 
-  // Perception: the TSDF volumes of frames[0]; the collision world and the perceived target.
+  // Perception: the TSDF volumes of frames[0] beside the collision world and the perceived target
+  // (on o.threads; the search below is sequential).
+  PerceivedRequest perceived = PerceiveRequest(request, parallel::ResolveThreads(o.threads), &result.timings_s);
+  const perception::PerceptionInput& perception = perceived.perception;
+  PlanningWorld& world = perceived.world;
   auto t0 = Clock::now();
-  const perception::PerceptionInput perception = RequestPerception(request);
-  result.timings_s["tsdf"] = Since(t0);
-  t0 = Clock::now();
-  PlanningWorld world = BuildPlanningWorld(request);
   const std::vector<Eigen::Isometry3d> place_poses =
       BaselinePlacePoses(o.place, world.X_WO_pick, world.upright_axis_O, world.place_target_W_m, o.place_yaws);
-  result.timings_s["world_model"] = Since(t0);
-  result.timings_s["collision_world"] = world.build_s;
+  result.timings_s["world_model"] += Since(t0);
 
   // The FF detector's grasps, highest GRS first.
   t0 = Clock::now();

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <random>
@@ -53,22 +54,26 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
   const auto t_start = Clock::now();
   PickPlaceResult result;
 
-  // Perception: the TSDF volumes of frames[0]; the collision world and the perceived target.
+  const int threads = parallel::ResolveThreads(o.threads);
+  // Perception: the TSDF volumes of frames[0] beside the collision world and the perceived target.
+  PerceivedRequest perceived = PerceiveRequest(request, threads, &result.timings_s);
+  const perception::PerceptionInput& perception = perceived.perception;
+  PlanningWorld& world = perceived.world;
   auto t0 = Clock::now();
-  const perception::PerceptionInput perception = RequestPerception(request);
-  result.timings_s["tsdf"] = Since(t0);
-  t0 = Clock::now();
-  PlanningWorld world = BuildPlanningWorld(request);
   const std::vector<ResolvedPlace> places =
       ResolvePlaceTargets(o.place, world.X_WO_pick, world.upright_axis_O, world.place_target_W_m);
-  result.timings_s["world_model"] = Since(t0);
-  result.timings_s["collision_world"] = world.build_s;
+  result.timings_s["world_model"] += Since(t0);
 
-  // Detector volumes (validness, GRS, scene embedding) from the two TSDF volumes.
+  // Detector: the encoder now (the scene embedding, all the reverse process needs); its decoder
+  // and FF heads (validness, GRS: only the selection reads them) run on this thread beside the
+  // first bin's candidates (below).
   t0 = Clock::now();
   learning::DetectorVolumes detected;
-  const learning::DetectorVolumes* volumes = &RequestVolumes(request, perception, &detected);
+  bool heads_pending = request.volumes == nullptr;
+  if (heads_pending) detected = request.networks->DetectEncoder(perception.scene, perception.target);
+  const learning::DetectorVolumes* volumes = heads_pending ? &detected : request.volumes;
   result.timings_s["detect"] = Since(t0);
+  double heads_s = 0.0;  // the heads' own time (beside the first bin's candidates)
 
   std::mt19937_64 rng(o.seed);
   std::vector<int> bins;
@@ -78,11 +83,11 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
     bins.push_back(-1);
   InitialConfigurationOptions init_options;
   init_options.diffik = o.diffik;
+  init_options.threads = threads;
   motion::PickPlaceMotionOptions motion_options = o.motion;
   motion_options.target_shape = world.target_shape;
   // The network's steps the reverse process evaluates (every k of the K-step schedule by default).
   const std::vector<int> schedule = learning::ReverseSchedule(o.denoising_steps);
-  const int threads = parallel::ResolveThreads(o.threads);
   // Seeds once per plan: above the target's top (the highest cloud point) and above the place.
   t0 = Clock::now();
   Eigen::Vector3d p_top = perception.p_target_W_m;
@@ -221,7 +226,8 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
 
     // Reverse process, each candidate on its own (the thread pool): FK -> the network's twist ->
     // one coupled QP per step, then the polish. One noise generator per candidate, seeded in
-    // order here, so the plan does not depend on the thread count.
+    // order here, so the plan does not depend on the thread count. The detector's heads, while
+    // pending, run on this thread (LibTorch's state is warm here) while the workers start.
     const int n = static_cast<int>(problems.size());
     std::vector<std::uint64_t> noise_seed(problems.size());
     for (std::uint64_t& s : noise_seed) s = rng();
@@ -231,7 +237,12 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
         request.twist_field ? nullptr : request.networks->MakeDenoiser(*volumes, bin);
     world.collision->SetIgnored(world.target_shape, GraspIgnoredLinks(), true);
     t0 = Clock::now();
-    parallel::ParallelFor(n, threads, [&](int i) {
+    const auto detect_heads = [&] {
+      const auto t_heads = Clock::now();
+      request.networks->DetectHeads(&detected);
+      heads_s = Since(t_heads);
+    };
+    parallel::ParallelForBeside(heads_pending ? std::function<void()>(detect_heads) : nullptr, n, threads, [&](int i) {
       std::mt19937_64 noise(noise_seed[i]);
       for (size_t j = 0; j < schedule.size(); ++j) {
         const int k = schedule[j], k_next = j + 1 < schedule.size() ? schedule[j + 1] : 0;
@@ -250,6 +261,8 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
         problems[i].StepTwist(V, static_cast<double>(k - k_next));
       }
     });
+    if (heads_pending) result.timings_s["detect_heads"] = heads_s;
+    heads_pending = false;
     result.timings_s["denoising"] += Since(t0);
     for (const double s : network_s) result.timings_s["denoising_network"] += s;  // thread time, summed
     world.collision->SetIgnored(world.target_shape, GraspIgnoredLinks(), false);

@@ -26,8 +26,10 @@ VoxelScores ScoresAt(const learning::DetectorVolumes& volumes, const Eigen::Vect
 class DiffusionPlanner : public PickPlacePlanner {
  public:
   std::string name() const override { return "diffusion"; }
-  // Timings (s): tsdf, world_model (collision_world: its depth part), detect, initial_configurations, denoising (of which
-  // denoising_network: the twists), polish, selection,
+  // Timings (s): tsdf and world_model (side by side; collision_world: the depth part), detect (the
+  // encoder), detect_heads (the decoder and FF heads, a task beside the first bin's candidates,
+  // inside denoising's wall time), initial_configurations, denoising (of which
+  // denoising_network: the twists, thread time), polish, selection,
   // motion (without the polish inside it), total. Counts: candidates (all bins), survivors (after
   // the mask and the critic, before the polish), pick/place trajectory solves (one
   // each per motion attempt), trajectory_ik_s (motion time).

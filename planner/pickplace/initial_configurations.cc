@@ -1,8 +1,10 @@
 #include "planner/pickplace/initial_configurations.h"
 
 #include <cmath>
+#include <vector>
 
 #include "planner/motion/pick_place_motion.h"
+#include "planner/parallel/parallel_for.h"
 
 namespace twinpick::planner::pickplace {
 namespace {
@@ -57,17 +59,30 @@ InitialConfigurations MakeInitialConfigurations(const kinematics::ArmKinematics&
                                                 const InitialConfigurationOptions& options, std::mt19937_64& rng) {
   InitialConfigurations out;
   out.q_place_rad = seeds.q_place_rad;
+  const int n = static_cast<int>(X_WH_init.size());
+  // Every pose's IK on its own (no randomness); then the fallbacks' yaws in pose order, so that
+  // the generator's draws do not depend on the thread count; then the fallbacks' IKs.
+  out.q_pick_rad.resize(n);
+  std::vector<char> free(n, 0);
+  parallel::ParallelFor(n, options.threads, [&](int i) {
+    out.q_pick_rad[i] = Toward(kin, seeds.q_above_target_rad, X_WH_init[i], options.ik_iterations, options.diffik);
+    free[i] = Free(kin, collision, out.q_pick_rad[i], options) ? 1 : 0;
+  });
   std::uniform_real_distribution<double> yaw(-kPi / 2.0, kPi / 2.0);
-  const Eigen::Vector3d p_above = p_target_top_W_m + Eigen::Vector3d(0, 0, options.above_target_m);
-  for (const Eigen::Isometry3d& X : X_WH_init) {
-    kinematics::Vector7d q = Toward(kin, seeds.q_above_target_rad, X, options.ik_iterations, options.diffik);
-    if (!Free(kin, collision, q, options)) {
-      ++out.fallbacks;
-      q = Toward(kin, seeds.q_above_target_rad, TopDownPose(p_above, yaw(rng)), options.ik_iterations, options.diffik);
-      if (!Free(kin, collision, q, options)) q = seeds.q_above_target_rad;
+  std::vector<int> fallback;
+  std::vector<double> yaw_rad;
+  for (int i = 0; i < n; ++i)
+    if (!free[i]) {
+      fallback.push_back(i);
+      yaw_rad.push_back(yaw(rng));
     }
-    out.q_pick_rad.push_back(q);
-  }
+  out.fallbacks = static_cast<int>(fallback.size());
+  const Eigen::Vector3d p_above = p_target_top_W_m + Eigen::Vector3d(0, 0, options.above_target_m);
+  parallel::ParallelFor(out.fallbacks, options.threads, [&](int f) {
+    const kinematics::Vector7d q = Toward(kin, seeds.q_above_target_rad, TopDownPose(p_above, yaw_rad[f]),
+                                          options.ik_iterations, options.diffik);
+    out.q_pick_rad[fallback[f]] = Free(kin, collision, q, options) ? q : seeds.q_above_target_rad;
+  });
   return out;
 }
 

@@ -23,6 +23,7 @@ struct InitialConfigurationOptions {
   double env_margin_m = 0.005;     // collision-free test (motion::ConfigurationFree)
   double self_margin_m = 0.002;
   diffik::DiffIkOptions diffik;
+  int threads = 1;                 // MakeInitialConfigurations' IKs on this many threads (same result)
 };
 
 // Top-down TCP pose (approach axis z_H = -z_W) at p_W_m with the closing axis turned by yaw_rad.
@@ -46,7 +47,7 @@ struct InitialConfigurations {
 
 // One pick configuration per pose of X_WH_init: a short IK toward the pose from the target seed
 // (kept when collision-free), else toward a top-down pose above the target with a random yaw
-// (rng), else the seed itself.
+// (rng, drawn in pose order), else the seed itself.
 InitialConfigurations MakeInitialConfigurations(const kinematics::ArmKinematics& kin,
                                                 const kinematics::CollisionModel& collision,
                                                 const InitialSeeds& seeds,

@@ -84,8 +84,10 @@ struct PlannerOptions {
   // fingers' approach sweep and palm are tried first, and among them those whose contact outline
   // is within max_outline_angle_rad of square to the closing axis.
   HandRegionLimits hand_region;
-  // Threads for the candidates (denoising, polish): 0 = the machine's cores. The plan is the same
-  // whatever the count (each candidate has its own noise generator, seeded from `seed`).
+  // Threads (0 = the machine's cores) for the perception stage (both planners: the TSDF beside the
+  // collision world) and the diffusion planner's candidates (initial configurations, denoising with
+  // the detector's heads beside, the polish). The plan is the same whatever the count (each
+  // candidate has its own noise generator, seeded from `seed`).
   int threads = 0;
   // baseline
   // DetectFfGrasps threshold: 0.7 since issue 12's re-tune (0.9 was tuned on the old heads;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 
+#include "planner/parallel/parallel_for.h"
 #include "twin/gripper_state.h"
 #include "common/input_error.h"
 
@@ -84,6 +85,27 @@ std::vector<motion::CarriedCapsule> CarriedCapsules_T(const PlanningWorld& world
   // The completed shape's voxel centres grown by half a voxel.
   if (world.object.points_W.empty()) return {};
   return {motion::BoundingCapsule_T(world.object.points_W, X_WH_pick, 0.5 * world.voxel_m)};
+}
+
+PerceivedRequest PerceiveRequest(const PickPlaceRequest& request, int threads, std::map<std::string, double>* timings_s) {
+  using Clock = std::chrono::steady_clock;
+  PerceivedRequest out;
+  double tsdf_s = 0.0, world_s = 0.0;
+  // Task 0 the TSDF volumes, task 1 the world: independent reads of the same frames.
+  parallel::ParallelFor(2, threads, [&](int task) {
+    const auto t0 = Clock::now();
+    if (task == 0) {
+      out.perception = RequestPerception(request);
+      tsdf_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    } else {
+      out.world = BuildPlanningWorld(request);
+      world_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    }
+  });
+  (*timings_s)["tsdf"] += tsdf_s;
+  (*timings_s)["world_model"] += world_s;
+  (*timings_s)["collision_world"] += out.world.build_s;
+  return out;
 }
 
 }  // namespace twinpick::planner::pickplace

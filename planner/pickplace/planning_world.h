@@ -5,6 +5,7 @@
 // ignored by the gripper while it grasps), and the target as perceived: its frame (the pose
 // estimate's rotation, origin at the observed footprint centre on the table), its completed
 // shape and the place height that shape gives.
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -39,6 +40,15 @@ struct PlanningWorld {
 // Throws twinpick::InputError when the request is malformed or the target cannot be perceived
 // (fewer than 20 target points in the pick region).
 PlanningWorld BuildPlanningWorld(const PickPlaceRequest& request);
+
+// Both perception planners' first stage: the TSDF volumes of frames[0] (RequestPerception) and
+// the world (BuildPlanningWorld), side by side on `threads` (the TSDF's error first when both
+// fail). Adds each one's own time to timings_s: "tsdf", "world_model", "collision_world".
+struct PerceivedRequest {
+  perception::PerceptionInput perception;
+  PlanningWorld world;
+};
+PerceivedRequest PerceiveRequest(const PickPlaceRequest& request, int threads, std::map<std::string, double>* timings_s);
 
 // The carried object's collision capsule in the TCP frame for a grasp at X_WH_pick: the
 // completed shape's box in the hand frame covered by one capsule along its longest side.

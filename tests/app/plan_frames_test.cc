@@ -109,5 +109,24 @@ TEST_F(PlanFramesTest, BadFramesAreRefusedNamingTheField) {
   EXPECT_FALSE(fs::exists(dir_ / "o.json"));
 }
 
+TEST_F(PlanFramesTest, DenoisingStepsFlagIsCheckedAndPlans) {
+  const std::string frames = (dir_ / "frames").string();
+  // The diffusion planner's only: the baseline refuses it; outside [1, 100] is refused too.
+  for (const std::string& bad : {"--planner baseline --denoising-steps 25", "--planner diffusion --denoising-steps 101",
+                                 "--planner diffusion --denoising-steps -3"}) {
+    const fs::path plan = dir_ / "steps_bad.json";
+    const RunResult r = RunTwinpick("plan " + bad + " --scenario 1 --frames " + frames + " --out " + plan.string());
+    EXPECT_EQ(r.exit_code, 2) << bad << "\n" << r.output;
+    EXPECT_NE(r.output.find("--denoising-steps"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(plan)) << bad;
+  }
+  // Every step of the schedule (the planner before the strided schedule) still plans this frame.
+  const fs::path plan = dir_ / "steps_100.json";
+  const RunResult r = RunTwinpick("plan --planner diffusion --denoising-steps 100 --scenario 1 --frames " + frames +
+                                  " --out " + plan.string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(plan));
+}
+
 }  // namespace
 }  // namespace twinpick

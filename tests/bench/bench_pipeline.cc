@@ -5,7 +5,8 @@
 // scenario; cam_pick only, depth as millimetre PNG), so the figures reproduce without running an
 // evaluation. Each iteration plans every request of the scenario once; the counters are the
 // median and p95 of the per-request planner time (ms) and the plans found.
-// Args: {planner (0 diffusion, 1 baseline), scenario, threads, denoising steps (diffusion; 100 = every k)}.
+// Args: {planner (0 diffusion, 1 baseline), scenario, threads (the baseline's: its perception stage),
+// denoising steps (diffusion; 100 = every k)}.
 // Figures: docs/benchmarks.md.  Run: build/tests/twinpick_bench --benchmark_filter=Pipeline
 #include <benchmark/benchmark.h>
 
@@ -50,8 +51,8 @@ std::vector<RecordedRequest> LoadRequests(int scenario) {
 }
 
 // Stages shown as mean milliseconds per request (PickPlaceResult::timings_s keys).
-constexpr const char* kStages[] = {"tsdf", "world_model", "detect", "initial_configurations", "denoising", "polish",
-                                   "selection", "motion"};
+constexpr const char* kStages[] = {"tsdf", "world_model", "detect", "detect_heads", "initial_configurations",
+                                   "denoising", "polish", "selection", "motion"};
 
 double Percentile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
@@ -102,9 +103,12 @@ void BM_PipelineRecordedRequests(benchmark::State& state) {
 }
 BENCHMARK(BM_PipelineRecordedRequests)
     ->ArgNames({"planner", "scenario", "threads", "steps"})
-    ->Args({0, 1, 1, 100})->Args({0, 1, 2, 100})->Args({0, 1, 1, 25})->Args({0, 1, 2, 25})->Args({1, 1, 1, 100})
-    ->Args({0, 2, 1, 100})->Args({0, 2, 2, 100})->Args({0, 2, 1, 25})->Args({0, 2, 2, 25})->Args({1, 2, 1, 100})
-    ->Args({0, 3, 1, 100})->Args({0, 3, 2, 100})->Args({0, 3, 1, 25})->Args({0, 3, 2, 25})->Args({1, 3, 1, 100})
+    ->Args({0, 1, 1, 100})->Args({0, 1, 2, 100})->Args({0, 1, 1, 25})->Args({0, 1, 2, 25})
+    ->Args({1, 1, 1, 100})->Args({1, 1, 2, 100})
+    ->Args({0, 2, 1, 100})->Args({0, 2, 2, 100})->Args({0, 2, 1, 25})->Args({0, 2, 2, 25})
+    ->Args({1, 2, 1, 100})->Args({1, 2, 2, 100})
+    ->Args({0, 3, 1, 100})->Args({0, 3, 2, 100})->Args({0, 3, 1, 25})->Args({0, 3, 2, 25})
+    ->Args({1, 3, 1, 100})->Args({1, 3, 2, 100})
     ->Iterations(3)
     ->Unit(benchmark::kMillisecond);
 

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <unistd.h>
 #include <random>
+#include <thread>
 
 #include "tests/learning/blob_grid.h"
 #include "planner/learning/diffusion_process.h"
@@ -68,6 +69,29 @@ TEST(GraspNetworks, DetectRejectsMismatchedGrids) {
   target = BlobGrid(true);
   target.values.resize(100);
   EXPECT_THROW(nets->Detect(scene, target), twinpick::InputError);
+}
+
+TEST(GraspNetworks, EncoderThenHeadsOnAnotherThreadGiveDetectsVolumes) {
+  // The diffusion planner runs the encoder first and the heads later, beside its candidates.
+  const auto nets = GraspNetworks::CreateUntrained(5);
+  const TsdfGrid scene = BlobGrid(false), target = BlobGrid(true);
+  const DetectorVolumes whole = nets->Detect(scene, target);
+  DetectorVolumes split = nets->DetectEncoder(scene, target);
+  EXPECT_EQ(split.scene_embedding, whole.scene_embedding);
+  EXPECT_EQ(split.bottleneck.size(), static_cast<size_t>(kDetectorBottleneckSize));
+  EXPECT_TRUE(split.validness.empty());
+  EXPECT_TRUE(split.grs_N.empty());
+  EXPECT_TRUE(split.Centre_W().isApprox(whole.Centre_W()));
+  EXPECT_EQ(split.scene_tsdf, scene.values);
+  std::thread([&] { nets->DetectHeads(&split); }).join();
+  EXPECT_EQ(split.validness, whole.validness);
+  EXPECT_EQ(split.grs_N, whole.grs_N);
+  EXPECT_EQ(split.quat_wxyz, whole.quat_wxyz);
+  EXPECT_EQ(split.width_m, whole.width_m);
+  // Heads without the encoder's bottleneck: a clear error.
+  DetectorVolumes empty;
+  EXPECT_THROW(nets->DetectHeads(&empty), twinpick::InputError);
+  EXPECT_THROW(nets->DetectHeads(nullptr), twinpick::InputError);
 }
 
 TEST(GraspNetworks, UntrainedIsDeterministicFromSeed) {

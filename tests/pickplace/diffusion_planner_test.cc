@@ -286,6 +286,21 @@ TEST_F(DiffusionPlannerTest, SamePlanWhateverTheThreadCount) {
       ASSERT_EQ(results[t].plan[i].q_rad, results[0].plan[i].q_rad) << "knot " << i << ", run " << t;
   }
   EXPECT_GT(results[0].denoising_qp_solves, 0);
+  // The detector from the frame: its heads run beside the first bin's candidates (2 threads) or
+  // before them (1 thread); the same plan either way.
+  r.volumes = nullptr;
+  std::vector<PickPlaceResult> detected;
+  for (const int threads : {1, 2}) {
+    r.options.threads = threads;
+    detected.push_back(DiffusionPlanner().Plan(r));
+    EXPECT_GT(detected.back().timings_s.at("detect_heads"), 0.0) << threads << " threads";
+  }
+  EXPECT_EQ(detected[1].ok, detected[0].ok);
+  EXPECT_EQ(detected[1].message, detected[0].message);
+  EXPECT_EQ(detected[1].survivors, detected[0].survivors);
+  EXPECT_EQ(detected[1].denoising_qp_solves, detected[0].denoising_qp_solves);
+  EXPECT_EQ(detected[1].chosen.X_WH_pick.matrix(), detected[0].chosen.X_WH_pick.matrix());
+  EXPECT_EQ(detected[1].chosen.validness, detected[0].chosen.validness);
   r.options.threads = -1;
   EXPECT_THROW(DiffusionPlanner().Plan(r), twinpick::InputError);
 }

@@ -26,7 +26,7 @@ struct EvaluationConfig {
   int shard_count = 1;
   std::string out_dir;            // results folder (checkpoint.jsonl, results.md/json, time_histogram.png)
   bool record = false;            // a run directory (log + video) per trial under out_dir/runs
-  int threads = 0;                // diffusion planner's candidate threads (0 = all cores); results do not depend on it
+  int threads = 0;                // perception planners' threads (0 = all cores); results do not depend on it
   // Ablations (diffusion only; FACTS §1 Table II) and the planner's weights.
   bool no_grs_sort = false;
   bool no_valid_mask = false;

@@ -265,7 +265,8 @@ void PlanValidationOptions::Validate() const {
   monte_carlo.Validate();
 }
 
-ScenePlan PlanFromFrames(const std::string& planner_name, int scenario, const std::string& frames_dir, int threads,
+ScenePlan PlanFromFrames(const std::string& planner_name, int scenario, const std::string& frames_dir,
+                         const planner::pickplace::PlannerOptions& planner_options,
                          const PlanValidationOptions& validation, std::ostream* progress) {
   validation.Validate();
   if (planner_name != "diffusion" && planner_name != "baseline")
@@ -280,7 +281,7 @@ ScenePlan PlanFromFrames(const std::string& planner_name, int scenario, const st
   const render::SensorFrame frame = render::ReadSensorFrameFiles(frames_dir, target.camera);
   render::CheckTargetVisible(frame, target, frames_dir);
   PlanSceneOptions options;
-  options.planner.threads = threads;
+  options.planner = planner_options;
   options.planner.Validate();
   double load_s = 0.0;
   ScenePlan out;

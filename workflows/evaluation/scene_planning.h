@@ -112,8 +112,11 @@ ScenePlan PlanScene(const std::string& planner, const twin::Scene& scene, const 
 // Plans from a frames folder alone (docs/frames_format.md: depth, camera, target mask and pose
 // estimate) in the given scenario's static cell, with a perception planner ("diffusion" or
 // "baseline"); no scene, no ground truth. InputError naming the file / flag for bad input.
-// With validation.enabled the plan's meta.validation says how it was validated.
-ScenePlan PlanFromFrames(const std::string& planner_name, int scenario, const std::string& frames_dir, int threads,
+// planner_options: the planner's (threads, denoising steps; its place target and perception
+// region come from the cell). With validation.enabled the plan's meta.validation says how it was
+// validated.
+ScenePlan PlanFromFrames(const std::string& planner_name, int scenario, const std::string& frames_dir,
+                         const planner::pickplace::PlannerOptions& planner_options,
                          const PlanValidationOptions& validation = {}, std::ostream* progress = nullptr);
 
 }  // namespace twinpick::workflows

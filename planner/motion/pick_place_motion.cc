@@ -84,22 +84,14 @@ PickPlaceMotion BuildPickPlaceMotion(const kinematics::ArmKinematics& kin, kinem
     return motion;
   };
 
-  // from_start: joint-space path to the pick entry (target shape an obstacle like any other).
-  auto t = Clock::now();
-  JointPathPlanner planner(kin, collision, options.prm);
-  const PrmResult to_pick = planner.Plan(q_start, q[2]);
-  motion.timings_s["from_start"] = Seconds(t);
-  if (!to_pick.ok) return fail("from_start", to_pick.message);
-  AppendTimedPath(to_pick.q_path, 0.0, options.timing, &traj);
-
+  // The straight pick segments first: they fail far more often than the roadmap to the pick
+  // entry and cost less, and they start from the entry configuration, not from that path's end.
   // pick_approach: entry -> approach -> grasp, straight, gripper open, target ignored by links 6-7.
-  t = Clock::now();
+  auto t = Clock::now();
   ignore.Set(true);
   const CartesianResult approach = TrackThrough(kin, collision, q[2], {kin.TcpPose(q[1]), kin.TcpPose(q[0])}, options.cartesian);
   motion.timings_s["pick_approach"] = Seconds(t);
   if (!approach.ok) return fail("pick_approach", approach.message);
-  AppendTimedPath(approach.q_path, 0.0, options.timing, &traj);
-  AppendDwell(options.close_dwell_s, 1.0, &traj);
 
   // lift: straight up from the grasp to the entry height, gripper closed.
   t = Clock::now();
@@ -108,8 +100,20 @@ PickPlaceMotion BuildPickPlaceMotion(const kinematics::ArmKinematics& kin, kinem
   const CartesianResult lift = TrackThrough(kin, collision, approach.q_path.back(), {X_W_lift}, options.cartesian);
   motion.timings_s["lift"] = Seconds(t);
   if (!lift.ok) return fail("lift", lift.message);
-  AppendTimedPath(lift.q_path, 1.0, options.timing, &traj);
   ignore.Set(false);
+
+  // from_start: joint-space path to the pick entry (target shape an obstacle like any other).
+  t = Clock::now();
+  JointPathPlanner planner(kin, collision, options.prm);
+  const PrmResult to_pick = planner.Plan(q_start, q[2]);
+  motion.timings_s["from_start"] = Seconds(t);
+  if (!to_pick.ok) return fail("from_start", to_pick.message);
+
+  // The trajectory in path order: from_start, the approach, close + dwell, the lift.
+  AppendTimedPath(to_pick.q_path, 0.0, options.timing, &traj);
+  AppendTimedPath(approach.q_path, 0.0, options.timing, &traj);
+  AppendDwell(options.close_dwell_s, 1.0, &traj);
+  AppendTimedPath(lift.q_path, 1.0, options.timing, &traj);
 
   // transfer: joint-space path lift -> place entry; the carried object's capsules (when given)
   // are checked with every state, and the TCP is kept above a floor below the two heights.

@@ -183,7 +183,9 @@ struct PickPlaceMotionOptions {
 
 struct PickPlaceMotion {
   bool ok = false;
-  // "" or "from_start", "pick_approach", "lift", "transfer", "place_approach", "retreat", "to_end"
+  // "" or the first stage that failed, in the order they are planned: "pick_approach", "lift"
+  // (the straight pick segments, before the roadmap), "from_start", "transfer", "place_approach",
+  // "retreat", "to_end"
   std::string failed_stage;
   std::string message;
   twinpick::JointTrajectory trajectory;

@@ -112,8 +112,8 @@ TEST_F(PlanFramesTest, BadFramesAreRefusedNamingTheField) {
 TEST_F(PlanFramesTest, DenoisingStepsFlagIsCheckedAndPlans) {
   const std::string frames = (dir_ / "frames").string();
   // The diffusion planner's only: the baseline refuses it; outside [1, 100] is refused too.
-  for (const std::string& bad : {"--planner baseline --denoising-steps 25", "--planner diffusion --denoising-steps 101",
-                                 "--planner diffusion --denoising-steps -3"}) {
+  for (const std::string bad : {"--planner baseline --denoising-steps 25", "--planner diffusion --denoising-steps 101",
+                                "--planner diffusion --denoising-steps -3"}) {
     const fs::path plan = dir_ / "steps_bad.json";
     const RunResult r = RunTwinpick("plan " + bad + " --scenario 1 --frames " + frames + " --out " + plan.string());
     EXPECT_EQ(r.exit_code, 2) << bad << "\n" << r.output;

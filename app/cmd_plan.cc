@@ -69,16 +69,8 @@ void RegisterPlanCommand(CLI::App& app, int& exit_code) {
     // The planner's options from the flags, checked before anything runs.
     planner::pickplace::PlannerOptions planner_options;
     planner_options.threads = flags->threads;
-    if (flags->denoising_steps != 0) {
-      if (flags->planner != "diffusion")
-        throw twinpick::InputError("--denoising-steps", "planner",
-                                   "applies to --planner diffusion only (got " + flags->planner + ")");
-      if (flags->denoising_steps < 1 || flags->denoising_steps > planner::learning::kDiffusionSteps)
-        throw twinpick::InputError("--denoising-steps", "denoising_steps",
-                                   "must be in [1, " + std::to_string(planner::learning::kDiffusionSteps) + "], got " +
-                                       std::to_string(flags->denoising_steps));
-      planner_options.denoising_steps = flags->denoising_steps;
-    }
+    CheckDenoisingStepsFlag(flags->planner, flags->denoising_steps);
+    if (flags->denoising_steps != 0) planner_options.denoising_steps = flags->denoising_steps;
     ScenePlan plan;
     if (!flags->frames.empty()) {
       if (!flags->scene.empty()) throw twinpick::InputError("--frames", "frames", "give --frames or --scene, not both");

@@ -204,13 +204,7 @@ void EvaluationConfig::Validate() const {
     if (!(critic_threshold >= 0.0 && critic_threshold <= 1.0))
       throw twinpick::InputError("--critic-threshold", "critic_threshold", "must be in [0, 1]");
   }
-  if (denoising_steps != 0) {
-    if (planner != "diffusion")
-      throw twinpick::InputError("--denoising-steps", "planner", "applies to --planner diffusion only (got " + planner + ")");
-    if (denoising_steps < 1 || denoising_steps > planner::learning::kDiffusionSteps)
-      throw twinpick::InputError("--denoising-steps", "denoising_steps",
-                                 "must be in [1, " + std::to_string(planner::learning::kDiffusionSteps) + "]");
-  }
+  CheckDenoisingStepsFlag(planner, denoising_steps);
   if (preplace_refine && record)
     throw twinpick::InputError("--preplace-refine", "record", "cannot be combined with --record (no video of a split execution)");
   if (!catalog.empty() && twin::LoadObjectsArgument(catalog).eval.empty())

@@ -265,6 +265,17 @@ void PlanValidationOptions::Validate() const {
   monte_carlo.Validate();
 }
 
+void CheckDenoisingStepsFlag(const std::string& planner_name, int denoising_steps) {
+  if (denoising_steps == 0) return;
+  if (planner_name != "diffusion")
+    throw twinpick::InputError("--denoising-steps", "planner",
+                               "applies to --planner diffusion only (got " + planner_name + ")");
+  if (denoising_steps < 1 || denoising_steps > planner::learning::kDiffusionSteps)
+    throw twinpick::InputError("--denoising-steps", "denoising_steps",
+                               "must be in [1, " + std::to_string(planner::learning::kDiffusionSteps) + "], got " +
+                                   std::to_string(denoising_steps));
+}
+
 ScenePlan PlanFromFrames(const std::string& planner_name, int scenario, const std::string& frames_dir,
                          const planner::pickplace::PlannerOptions& planner_options,
                          const PlanValidationOptions& validation, std::ostream* progress) {

@@ -109,6 +109,10 @@ ScenePlan PlanScene(const std::string& planner, const twin::Scene& scene);
 ScenePlan PlanScene(const std::string& planner, const twin::Scene& scene, const PlanSceneOptions& options);
 
 
+// The --denoising-steps flag of `plan` and `eval` (0: the planner's default): InputError naming the
+// flag unless the planner is diffusion and the count is in [1, K].
+void CheckDenoisingStepsFlag(const std::string& planner_name, int denoising_steps);
+
 // Plans from a frames folder alone (docs/frames_format.md: depth, camera, target mask and pose
 // estimate) in the given scenario's static cell, with a perception planner ("diffusion" or
 // "baseline"); no scene, no ground truth. InputError naming the file / flag for bad input.

@@ -26,7 +26,6 @@ double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
 
 // Why the candidates of one bin did not yield a plan (the most advanced stage reached wins).
 struct BinOutcome {
-  int converged = 0;        // couplings and place converged
   int survivors = 0;        // and passed the validness mask
   int motion_attempts = 0;
   FailureClass motion_failure = FailureClass::kTrajectory;
@@ -108,6 +107,11 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
     std::vector<DenoisingProblem> problems;
     std::vector<char> polished;    // per problem
     std::vector<Survivor> waiting;  // failed the hand-region check, tried after the last bin
+    // The waiting survivors get a second polish before theirs: until this change every candidate of
+    // a bin without a motion attempt (no earlier bin having one) was polished at the bin's end,
+    // for the failure count, and the waiting ones again at their turn; kept, so the plans stay the
+    // same (docs/benchmarks.md, tenth session).
+    bool polish_waiting_twice = false;
   };
   // Polish a candidate when its turn comes (the couplings and the place converge with the pick
   // held); returns the polish time.
@@ -193,8 +197,8 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
     result.timings_s["motion"] += motion_s;
     result.trajectory_ik_s += motion_s;
   };
-  // Bins with survivors that failed the hand-region check outside the last bin.
-  std::vector<std::unique_ptr<BinProblems>> deferred_bins;
+  // Every bin's candidates, highest bin first (deferred survivors and the failure count read them).
+  std::vector<std::unique_ptr<BinProblems>> all_bins;
 
   // The pose critic applies after the voxel mask when the weights hold one (issue 12).
   const bool use_critic = o.ablations.validness_mask && o.ablations.pose_critic && request.networks != nullptr &&
@@ -315,46 +319,61 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
     // last bin, survivors that failed the hand-region check wait: the next bin's that pass it come
     // first, and they are tried after the last bin (docs/pickplace.md, step 4).
     bin_problems->polished.assign(problems.size(), 0);
-    const std::vector<char>& polished = bin_problems->polished;
     const bool defer_failed = o.ablations.hand_region_order && o.ablations.hand_region_defer && bin != bins.back();
     try_in_order(*bin_problems, survivors, defer_failed, outcome);
-    // No motion attempt in any bin yet: polish the rest too, so that a failed plan can say how
-    // many candidates converged (invalid grasp) or none did (IK).
-    if (!result.ok && outcome.motion_attempts == 0 && last.motion_attempts == 0) {
-      std::vector<int> rest;
-      for (int i = 0; i < n; ++i)
-        if (!polished[i]) rest.push_back(i);
-      const auto t_rest = Clock::now();
-      world.collision->SetIgnored(world.target_shape, GraspIgnoredLinks(), true);
-      parallel::ParallelFor(static_cast<int>(rest.size()), threads,
-                            [&](int k) { problems[rest[k]].Polish(o.polish_iterations); });
-      world.collision->SetIgnored(world.target_shape, GraspIgnoredLinks(), false);
-      result.timings_s["polish"] += Since(t_rest);
-      for (int i = 0; i < n; ++i) {
-        const diffik::PickPlaceConfigurations configs = problems[i].Configurations();
-        if (configs.ok && PlaceMeetsSpec(places[i % places.size()], configs.X_WO_place, world.upright_axis_O))
-          ++outcome.converged;
-      }
-    }
-    for (const DenoisingProblem& p : problems) {
-      result.denoising_qp_solves += p.qp_solves();
-      result.denoising_steps += p.steps();
-    }
     outcome.survivors = static_cast<int>(survivors.size());
     result.survivors += outcome.survivors;
-    total_converged += outcome.converged;
+    bin_problems->polish_waiting_twice = !result.ok && outcome.motion_attempts == 0 && last.motion_attempts == 0;
+    all_bins.push_back(std::move(bin_problems));
     if (result.ok) break;
     // Keep the most advanced failure across bins.
     if (outcome.motion_attempts > 0 || last.motion_attempts == 0) last = outcome;
-    if (!bin_problems->waiting.empty()) deferred_bins.push_back(std::move(bin_problems));
   }
 
   // No bin gave a plan: the deferred survivors, highest bin first, in their order.
-  for (size_t b = 0; b < deferred_bins.size() && !result.ok; ++b) {
+  for (size_t b = 0; b < all_bins.size() && !result.ok; ++b) {
+    if (all_bins[b]->waiting.empty()) continue;
+    if (all_bins[b]->polish_waiting_twice) {
+      const auto t_polish = Clock::now();
+      world.collision->SetIgnored(world.target_shape, GraspIgnoredLinks(), true);
+      for (const Survivor& v : all_bins[b]->waiting) all_bins[b]->problems[v.problem].Polish(o.polish_iterations);
+      world.collision->SetIgnored(world.target_shape, GraspIgnoredLinks(), false);
+      result.timings_s["polish"] += Since(t_polish);
+    }
     BinOutcome outcome;
-    try_in_order(*deferred_bins[b], deferred_bins[b]->waiting, false, outcome);
+    try_in_order(*all_bins[b], all_bins[b]->waiting, false, outcome);
     if (!result.ok && outcome.motion_attempts > 0) last = outcome;
   }
+
+  // No plan and no motion attempt anywhere: polish the candidates not polished yet, so that the
+  // failure can say how many converged (invalid grasp) or that none did (IK). Only a failure
+  // reads the count, so a plan does not wait for it.
+  if (!result.ok && last.motion_attempts == 0) {
+    std::vector<std::pair<BinProblems*, int>> rest;
+    for (const auto& b : all_bins)
+      for (int i = 0; i < static_cast<int>(b->problems.size()); ++i)
+        if (!b->polished[i]) rest.emplace_back(b.get(), i);
+    t0 = Clock::now();
+    world.collision->SetIgnored(world.target_shape, GraspIgnoredLinks(), true);
+    parallel::ParallelFor(static_cast<int>(rest.size()), threads, [&](int k) {
+      rest[k].first->problems[rest[k].second].Polish(o.polish_iterations);
+      rest[k].first->polished[rest[k].second] = 1;
+    });
+    world.collision->SetIgnored(world.target_shape, GraspIgnoredLinks(), false);
+    result.timings_s["polish"] += Since(t0);
+    for (const auto& b : all_bins)
+      for (size_t i = 0; i < b->problems.size(); ++i) {
+        const diffik::PickPlaceConfigurations configs = b->problems[i].Configurations();
+        if (configs.ok && PlaceMeetsSpec(places[i % places.size()], configs.X_WO_place, world.upright_axis_O))
+          ++total_converged;
+      }
+  }
+  // The coupled QPs and steps of every candidate (reverse process and polish).
+  for (const auto& b : all_bins)
+    for (const DenoisingProblem& p : b->problems) {
+      result.denoising_qp_solves += p.qp_solves();
+      result.denoising_steps += p.steps();
+    }
 
   if (!result.ok) {
     if (result.candidates == 0) {

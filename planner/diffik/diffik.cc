@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "planner/diffik/limits.h"
+#include "planner/diffik/stall_monitor.h"
 #include "planner/diffik/tasks.h"
 #include "common/input_error.h"
 
@@ -98,16 +99,18 @@ StepResult SolveStep(const kinematics::ArmKinematics& kin, const kinematics::Col
 IkResult SolvePoseIk(const kinematics::ArmKinematics& kin, const kinematics::CollisionModel* collision,
                      const Vector7d& q_seed_rad, const Eigen::Isometry3d& X_W_target,
                      const DiffIkOptions& options, double position_tol_m, double rotation_tol_rad,
-                     int max_iterations) {
+                     int max_iterations, int stall_window) {
   std::string why;
   if (!options.IsValid(&why)) throw twinpick::InputError("DiffIkOptions", "", why);
   if (!(position_tol_m > 0.0) || !(rotation_tol_rad > 0.0) || max_iterations < 1)
     throw twinpick::InputError("SolvePoseIk", "tolerances", "tolerances must be > 0 and max_iterations >= 1");
+  if (stall_window < 0) throw twinpick::InputError("SolvePoseIk", "stall_window", "must be >= 0 (0: no stall exit)");
   IkResult r;
   r.q_rad = q_seed_rad;
   FrameTask task;
   task.X_W_target = X_W_target;
   qp::DenseQpSolver solver;
+  StallMonitor progress(stall_window);  // from the seed's errors (iteration 0)
   // Step until the pose is within tolerance; the posture pulls toward the seed.
   for (r.iterations = 0;; ++r.iterations) {
     const Eigen::Isometry3d X_WT = kin.TcpPose(r.q_rad);
@@ -119,6 +122,12 @@ IkResult SolvePoseIk(const kinematics::ArmKinematics& kin, const kinematics::Col
       return r;
     }
     if (r.iterations >= max_iterations) break;
+    // A TCP held by a limit or a collision row stops here instead of spending max_iterations.
+    if (stall_window > 0 && progress.Stalled(r.iterations, r.position_error_m, r.rotation_error_rad)) {
+      r.message = "stalled after " + std::to_string(r.iterations) + " iterations (no 1 % progress in " +
+                  std::to_string(stall_window) + ")";
+      return r;
+    }
     const StepResult s = SolveStep(kin, collision, r.q_rad, task, q_seed_rad, options, solver);
     if (s.status != qp::QpStatus::kOptimal) {
       r.message = std::string("QP ") + qp::ToString(s.status) + " at iteration " + std::to_string(r.iterations);

@@ -62,11 +62,15 @@ struct IkResult {
   std::string message;
 };
 
-// Iterate SolveStep until the pose is reached within the tolerances (or max_iterations).
+// Iterate SolveStep until the pose is reached within the tolerances, max_iterations, or no 1 %
+// progress of the TCP error in stall_window iterations (a limit or a collision row holds the TCP;
+// 0: no stall exit). The result holds the last configuration either way.
+inline constexpr int kPoseIkStallWindow = 20;
 IkResult SolvePoseIk(const kinematics::ArmKinematics& kin, const kinematics::CollisionModel* collision,
                      const Vector7d& q_seed_rad, const Eigen::Isometry3d& X_W_target,
                      const DiffIkOptions& options, double position_tol_m = 1e-4,
-                     double rotation_tol_rad = 1e-3, int max_iterations = 200);
+                     double rotation_tol_rad = 1e-3, int max_iterations = 200,
+                     int stall_window = kPoseIkStallWindow);
 
 // ---- The paper's multi-configuration pick-and-place problem (FACTS §1) ----
 // Six configurations stacked: pick, pick approach (10 cm back along the approach axis, same

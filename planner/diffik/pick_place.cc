@@ -163,7 +163,7 @@ PickPlaceConfigurations SolvePickPlace(const kinematics::ArmKinematics& kin,
   // A blocked run (StallMonitor, 30 iterations) stops early instead of spending max_iterations.
   constexpr int kStallWindow = 30;
   PickPlaceErrors e = problem.Errors();
-  StallMonitor progress(kStallWindow, e);
+  StallMonitor progress(kStallWindow, e.max_position_m, e.max_rotation_rad);
   for (out.iterations = 0; out.iterations < max_iterations; ++out.iterations) {
     if (e.max_position_m <= kPositionTolM && e.max_rotation_rad <= kRotationTolRad) break;
     const qp::QpStatus status = problem.Step();
@@ -172,7 +172,7 @@ PickPlaceConfigurations SolvePickPlace(const kinematics::ArmKinematics& kin,
       break;
     }
     e = problem.Errors();
-    if (progress.Stalled(out.iterations, e)) {
+    if (progress.Stalled(out.iterations, e.max_position_m, e.max_rotation_rad)) {
       out.message = "stalled at iteration " + std::to_string(out.iterations + 1) + " (" +
                     DescribeStall(kin, collision, problem.q_rad(), e, options) + ")";
       ++out.iterations;

@@ -11,6 +11,7 @@
 #include "planner/diffik/diffik.h"
 #include "planner/diffik/limits.h"
 #include "planner/diffik/se3.h"
+#include "planner/diffik/stall_monitor.h"
 #include "planner/qp/dense_qp.h"
 
 namespace twinpick::planner::diffik {
@@ -29,29 +30,6 @@ struct PickPlaceErrors {
   double max_position_m = 0.0;
   double max_rotation_rad = 0.0;
   double hand_object_mismatch = 0.0;     // Frobenius norm of X_OH(pick) - X_OH(place) (4x4)
-};
-
-// Whether an iteration on the six configurations still makes progress: stalled when the worst
-// error (position + 0.1 m/rad x rotation) has not dropped by 1 % within `window` iterations (a
-// joint or collision limit holds it). Shared by SolvePickPlace and the denoising polish.
-class StallMonitor {
- public:
-  StallMonitor(int window, const PickPlaceErrors& start) : window_(window), best_(Merit(start)) {}
-  // Records the errors after iteration `iteration`; true when the run has stalled.
-  bool Stalled(int iteration, const PickPlaceErrors& e) {
-    if (Merit(e) < 0.99 * best_) {
-      best_ = Merit(e);
-      best_iteration_ = iteration;
-      return false;
-    }
-    return iteration - best_iteration_ >= window_;
-  }
-
- private:
-  static double Merit(const PickPlaceErrors& e) { return e.max_position_m + 0.1 * e.max_rotation_rad; }
-  int window_;
-  double best_;
-  int best_iteration_ = 0;
 };
 
 // Throws twinpick::InputError for invalid options, non-rigid poses (X_WH_pick only when

@@ -76,12 +76,12 @@ diffik::PickPlaceErrors DenoisingProblem::Polish(int max_iterations) {
   const Eigen::Isometry3d X_hold = HandPose(0);
   diffik::PickPlaceErrors e = Errors();
   // A candidate held by a limit or an obstacle stops instead of spending max_iterations (the tail).
-  diffik::StallMonitor progress(kPolishStallWindow, e);
+  diffik::StallMonitor progress(kPolishStallWindow, e.max_position_m, e.max_rotation_rad);
   for (int i = 0; i < max_iterations; ++i) {
     if (e.max_position_m <= kPositionTolM && e.max_rotation_rad <= kRotationTolRad) break;
     if (StepHold(X_hold) != qp::QpStatus::kOptimal) break;
     e = Errors();
-    if (progress.Stalled(i, e)) break;
+    if (progress.Stalled(i, e.max_position_m, e.max_rotation_rad)) break;
   }
   return e;
 }

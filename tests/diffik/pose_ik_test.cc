@@ -51,11 +51,35 @@ TEST(SolvePoseIk, UnreachableTargetIsAResultNotAnException) {
   const auto& kin = *Cell().kin;
   Eigen::Isometry3d far = kin.TcpPose(testing::ReadyQ());
   far.translation() = Eigen::Vector3d(2.0, 0.0, 0.5);  // beyond the ~0.85 m reach
-  const IkResult r = SolvePoseIk(kin, nullptr, testing::ReadyQ(), far, DiffIkOptions{}, 1e-4, 1e-3, 60);
+  // Without the stall exit it runs to max_iterations.
+  const IkResult r = SolvePoseIk(kin, nullptr, testing::ReadyQ(), far, DiffIkOptions{}, 1e-4, 1e-3, 60, 0);
   EXPECT_FALSE(r.converged);
   EXPECT_EQ(r.iterations, 60);
   EXPECT_GT(r.position_error_m, 0.9);
-  EXPECT_FALSE(r.message.empty());
+  EXPECT_NE(r.message.find("not converged after 60"), std::string::npos) << r.message;
+}
+
+TEST(SolvePoseIk, ArmStretchedTowardAnUnreachableTargetStopsWhenItStalls) {
+  // Stretched out toward a point 2 m away, the TCP error stops falling: the default stall window
+  // ends the run long before max_iterations, with the same (not converged) answer.
+  const auto& kin = *Cell().kin;
+  Eigen::Isometry3d far = kin.TcpPose(testing::ReadyQ());
+  far.translation() = Eigen::Vector3d(2.0, 0.0, 0.5);
+  const IkResult capped = SolvePoseIk(kin, nullptr, testing::ReadyQ(), far, DiffIkOptions{}, 1e-4, 1e-3, 200, 0);
+  const IkResult r = SolvePoseIk(kin, nullptr, testing::ReadyQ(), far, DiffIkOptions{}, 1e-4, 1e-3, 200);
+  EXPECT_FALSE(r.converged);
+  EXPECT_LT(r.iterations, 100);
+  EXPECT_GT(r.iterations, kPoseIkStallWindow);
+  EXPECT_NE(r.message.find("stalled after"), std::string::npos) << r.message;
+  // The 180-odd iterations it skipped would not have brought the TCP 1 % closer.
+  EXPECT_GT(capped.position_error_m, 0.99 * r.position_error_m);
+}
+
+TEST(SolvePoseIk, NegativeStallWindowIsAnInputError) {
+  const auto& kin = *Cell().kin;
+  EXPECT_THROW(SolvePoseIk(kin, nullptr, testing::ReadyQ(), kin.TcpPose(testing::ReadyQ()), DiffIkOptions{}, 1e-4,
+                           1e-3, 200, -1),
+               twinpick::InputError);
 }
 
 TEST(SolveStep, JointLimitsAndStepBoundHoldAtEveryStep) {

@@ -63,15 +63,34 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
       ResolvePlaceTargets(o.place, world.X_WO_pick, world.upright_axis_O, world.place_target_W_m);
   result.timings_s["world_model"] += Since(t0);
 
-  // Detector: the encoder now (the scene embedding, all the reverse process needs); its decoder
-  // and FF heads (validness, GRS: only the selection reads them) run on this thread beside the
-  // first bin's candidates (below).
-  t0 = Clock::now();
+  InitialConfigurationOptions init_options;
+  init_options.diffik = o.diffik;
+  init_options.threads = threads;
+  // Detector: the encoder now (the scene embedding, all the reverse process needs), on this
+  // thread (LibTorch's state is warm here), while a worker finds the seeds of the initial
+  // configurations (two IKs, no network: above the target's top, the highest cloud point, and
+  // above the place). The decoder and FF heads (validness, GRS: only the selection reads them)
+  // run on this thread beside the first bin's candidates (below).
   learning::DetectorVolumes detected;
   bool heads_pending = request.volumes == nullptr;
-  if (heads_pending) detected = request.networks->DetectEncoder(perception.scene, perception.target);
+  Eigen::Vector3d p_top = perception.p_target_W_m;
+  for (const Eigen::Vector3d& p : perception.target_cloud_W_m) p_top.z() = std::max(p_top.z(), p.z());
+  InitialSeeds seeds;
+  double encoder_s = 0.0, seeds_s = 0.0;  // each thread's own time (the timings map is not shared)
+  const auto encoder = [&] {
+    const auto t_encoder = Clock::now();
+    detected = request.networks->DetectEncoder(perception.scene, perception.target);
+    encoder_s = Since(t_encoder);
+  };
+  parallel::ParallelForBeside(heads_pending ? std::function<void()>(encoder) : nullptr, 1, threads, [&](int) {
+    const auto t_seeds = Clock::now();
+    seeds = MakeInitialSeeds(*world.kin, *world.collision, p_top, world.place_target_W_m, world.q_ready_rad,
+                             init_options);
+    seeds_s = Since(t_seeds);
+  });
+  result.timings_s["detect"] = encoder_s;
+  result.timings_s["initial_configurations"] = seeds_s;
   const learning::DetectorVolumes* volumes = heads_pending ? &detected : request.volumes;
-  result.timings_s["detect"] = Since(t0);
   double heads_s = 0.0;  // the heads' own time (beside the first bin's candidates)
 
   std::mt19937_64 rng(o.seed);
@@ -80,20 +99,10 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
     for (int b = grasp::kNumGrsBins - 1; b >= 0; --b) bins.push_back(b);
   else
     bins.push_back(-1);
-  InitialConfigurationOptions init_options;
-  init_options.diffik = o.diffik;
-  init_options.threads = threads;
   motion::PickPlaceMotionOptions motion_options = o.motion;
   motion_options.target_shape = world.target_shape;
   // The network's steps the reverse process evaluates (every k of the K-step schedule by default).
   const std::vector<int> schedule = learning::ReverseSchedule(o.denoising_steps);
-  // Seeds once per plan: above the target's top (the highest cloud point) and above the place.
-  t0 = Clock::now();
-  Eigen::Vector3d p_top = perception.p_target_W_m;
-  for (const Eigen::Vector3d& p : perception.target_cloud_W_m) p_top.z() = std::max(p_top.z(), p.z());
-  const InitialSeeds seeds = MakeInitialSeeds(*world.kin, *world.collision, p_top, world.place_target_W_m,
-                                              world.q_ready_rad, init_options);
-  result.timings_s["initial_configurations"] = Since(t0);
   BinOutcome last;
   int total_converged = 0;
 

@@ -122,18 +122,23 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
     // same (docs/benchmarks.md, tenth session).
     bool polish_waiting_twice = false;
   };
+  // Run `work` (polishing) with the target ignored by the grasping links (the pick holds the hand
+  // at the object); adds its time to "polish" and returns it.
+  const auto polishing = [&](const std::function<void()>& work) {
+    const auto t_polish = Clock::now();
+    world.collision->SetIgnored(world.target_shape, GraspIgnoredLinks(), true);
+    work();
+    world.collision->SetIgnored(world.target_shape, GraspIgnoredLinks(), false);
+    const double polish_s = Since(t_polish);
+    result.timings_s["polish"] += polish_s;
+    return polish_s;
+  };
   // Polish a candidate when its turn comes (the couplings and the place converge with the pick
   // held); returns the polish time.
   const auto polish = [&](BinProblems& b, int i) {
     if (b.polished[i]) return 0.0;  // polished already (a deferred survivor)
-    const auto t_polish = Clock::now();
-    world.collision->SetIgnored(world.target_shape, GraspIgnoredLinks(), true);
-    b.problems[i].Polish(o.polish_iterations);
-    world.collision->SetIgnored(world.target_shape, GraspIgnoredLinks(), false);
     b.polished[i] = 1;
-    const double polish_s = Since(t_polish);
-    result.timings_s["polish"] += polish_s;
-    return polish_s;
+    return polishing([&] { b.problems[i].Polish(o.polish_iterations); });
   };
   // Try survivor i of `list`: polish, then the dense motion and the caller's validation. One that
   // does not converge or misses the place spec makes way for the next. True when it is the plan.
@@ -342,13 +347,10 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
   // No bin gave a plan: the deferred survivors, highest bin first, in their order.
   for (size_t b = 0; b < all_bins.size() && !result.ok; ++b) {
     if (all_bins[b]->waiting.empty()) continue;
-    if (all_bins[b]->polish_waiting_twice) {
-      const auto t_polish = Clock::now();
-      world.collision->SetIgnored(world.target_shape, GraspIgnoredLinks(), true);
-      for (const Survivor& v : all_bins[b]->waiting) all_bins[b]->problems[v.problem].Polish(o.polish_iterations);
-      world.collision->SetIgnored(world.target_shape, GraspIgnoredLinks(), false);
-      result.timings_s["polish"] += Since(t_polish);
-    }
+    if (all_bins[b]->polish_waiting_twice)
+      polishing([&] {
+        for (const Survivor& v : all_bins[b]->waiting) all_bins[b]->problems[v.problem].Polish(o.polish_iterations);
+      });
     BinOutcome outcome;
     try_in_order(*all_bins[b], all_bins[b]->waiting, false, outcome);
     if (!result.ok && outcome.motion_attempts > 0) last = outcome;
@@ -362,14 +364,10 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
     for (const auto& b : all_bins)
       for (int i = 0; i < static_cast<int>(b->problems.size()); ++i)
         if (!b->polished[i]) rest.emplace_back(b.get(), i);
-    t0 = Clock::now();
-    world.collision->SetIgnored(world.target_shape, GraspIgnoredLinks(), true);
-    parallel::ParallelFor(static_cast<int>(rest.size()), threads, [&](int k) {
-      rest[k].first->problems[rest[k].second].Polish(o.polish_iterations);
-      rest[k].first->polished[rest[k].second] = 1;
+    polishing([&] {
+      parallel::ParallelFor(static_cast<int>(rest.size()), threads,
+                            [&](int k) { rest[k].first->problems[rest[k].second].Polish(o.polish_iterations); });
     });
-    world.collision->SetIgnored(world.target_shape, GraspIgnoredLinks(), false);
-    result.timings_s["polish"] += Since(t0);
     for (const auto& b : all_bins)
       for (size_t i = 0; i < b->problems.size(); ++i) {
         const diffik::PickPlaceConfigurations configs = b->problems[i].Configurations();

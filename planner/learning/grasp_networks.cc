@@ -2,6 +2,7 @@
 // reverse process, untrained creation and the test hooks.
 #include "planner/learning/grasp_networks.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "planner/learning/diffusion_process.h"
@@ -69,24 +70,82 @@ std::vector<float> TorchGraspNetworks::PoseValidness(const DetectorVolumes& volu
   return p;
 }
 
+namespace {
+
+// Voxel `i` of out's head fields from its 7 logits: sigmoid, scaled GRS, normalised quaternion, width.
+void DecodeVoxel(const float logit[kHeadChannels], int64_t i, DetectorVolumes* out) {
+  out->validness[i] = 1.0f / (1.0f + std::exp(-logit[kHeadValidness]));
+  out->grs_N[i] = std::max(0.0f, static_cast<float>(kGrsScale_N) * logit[kHeadGrs]);
+  float q[4], norm2 = 0.0f;
+  for (int c = 0; c < 4; ++c) { q[c] = logit[kHeadQuat + c]; norm2 += q[c] * q[c]; }
+  const float inv = norm2 > 1e-20f ? 1.0f / std::sqrt(norm2) : 0.0f;
+  for (int c = 0; c < 4; ++c) out->quat_wxyz[4 * i + c] = norm2 > 1e-20f ? q[c] * inv : (c == 0 ? 1.0f : 0.0f);
+  out->width_m[i] = std::clamp(static_cast<float>(kWidthScale_m) * logit[kHeadWidth], 0.0f,
+                               static_cast<float>(kWidthScale_m));
+}
+
+void ResizeHeadFields(int64_t n, DetectorVolumes* out) {
+  out->validness.resize(n);
+  out->grs_N.resize(n);
+  out->quat_wxyz.resize(4 * n);
+  out->width_m.resize(n);
+}
+
+// Whether this CPU has fused multiply-add (asked once; LibTorch's kernels then use it).
+bool CpuHasFma() {
+#if defined(__x86_64__) || defined(__i386__)
+  static const bool has = __builtin_cpu_supports("fma");
+  return has;
+#else
+  return false;
+#endif
+}
+
+// One axis of the 2x linear upsampling (align_corners false): source cells i0, i1 and weights.
+struct LinearTap {
+  int i0, i1;
+  float w0, w1;
+};
+LinearTap TapAt(int fine, int side_coarse) {
+  // LibTorch's source index: 0.5 (fine + 0.5) - 0.5, clamped at 0; i1 stays at the last cell.
+  float real = 0.5f * (static_cast<float>(fine) + 0.5f) - 0.5f;
+  if (real < 0.0f) real = 0.0f;
+  const int i0 = std::min(static_cast<int>(real), side_coarse - 1);
+  const float w1 = std::min(std::max(real - static_cast<float>(i0), 0.0f), 1.0f);
+  return {i0, i0 + (i0 < side_coarse - 1 ? 1 : 0), 1.0f - w1, w1};
+}
+
+}  // namespace
+
 void DecodeHeads(const torch::Tensor& logits40, DetectorVolumes* out) {
   // logits40: [7, n] contiguous float; per voxel: sigmoid, scaled GRS, normalised quaternion, width.
   const torch::Tensor l = logits40.contiguous();
   const int64_t n = l.size(1);
   const float* v = l.data_ptr<float>();
-  out->validness.resize(n);
-  out->grs_N.resize(n);
-  out->quat_wxyz.resize(4 * n);
-  out->width_m.resize(n);
+  ResizeHeadFields(n, out);
   for (int64_t i = 0; i < n; ++i) {
-    out->validness[i] = 1.0f / (1.0f + std::exp(-v[kHeadValidness * n + i]));
-    out->grs_N[i] = std::max(0.0f, static_cast<float>(kGrsScale_N) * v[kHeadGrs * n + i]);
-    float q[4], norm2 = 0.0f;
-    for (int c = 0; c < 4; ++c) { q[c] = v[(kHeadQuat + c) * n + i]; norm2 += q[c] * q[c]; }
-    const float inv = norm2 > 1e-20f ? 1.0f / std::sqrt(norm2) : 0.0f;
-    for (int c = 0; c < 4; ++c) out->quat_wxyz[4 * i + c] = norm2 > 1e-20f ? q[c] * inv : (c == 0 ? 1.0f : 0.0f);
-    out->width_m[i] = std::clamp(static_cast<float>(kWidthScale_m) * v[kHeadWidth * n + i], 0.0f,
-                                 static_cast<float>(kWidthScale_m));
+    float logit[kHeadChannels];
+    for (int c = 0; c < kHeadChannels; ++c) logit[c] = v[c * n + i];
+    DecodeVoxel(logit, i, out);
+  }
+}
+
+void UpsampledLogitsAt(const float* logits20, int side20, int i, int j, int k, float* out7) {
+  const LinearTap d = TapAt(i, side20), h = TapAt(j, side20), w = TapAt(k, side20);
+  const int64_t plane = static_cast<int64_t>(side20) * side20, cells = plane * side20;
+  // t0 w0 + t1 w1 at each level, innermost axis first; LibTorch's kernel for a CPU with FMA
+  // contracts it to fma(t0, w0, t1 w1) (the test compares every voxel).
+  const auto blend = [](float t0, float w0, float t1, float w1) {
+    const float b = t1 * w1;
+    return CpuHasFma() ? std::fma(t0, w0, b) : t0 * w0 + b;
+  };
+  const auto along_w = [&](const float* row) { return blend(row[w.i0], w.w0, row[w.i1], w.w1); };
+  const auto along_h = [&](const float* slice) {
+    return blend(along_w(slice + h.i0 * side20), h.w0, along_w(slice + h.i1 * side20), h.w1);
+  };
+  for (int c = 0; c < kHeadChannels; ++c) {
+    const float* channel = logits20 + c * cells;
+    out7[c] = blend(along_h(channel + d.i0 * plane), d.w0, along_h(channel + d.i1 * plane), d.w1);
   }
 }
 
@@ -110,15 +169,44 @@ DetectorVolumes TorchGraspNetworks::DetectEncoder(const perception::TsdfGrid& sc
   return out;
 }
 
-void TorchGraspNetworks::DetectHeads(DetectorVolumes* volumes) const {
+void TorchGraspNetworks::DetectHeadLogits(DetectorVolumes* volumes) const {
   if (volumes == nullptr || static_cast<int>(volumes->bottleneck.size()) != kDetectorBottleneckSize)
     throw twinpick::InputError("DetectHeads", "volumes.bottleneck",
                                "must hold " + std::to_string(kDetectorBottleneckSize) + " values (from DetectEncoder)");
   torch::NoGradGuard no_grad;
   const torch::Tensor bottleneck =
       torch::from_blob(volumes->bottleneck.data(), {1, kDetectorBottleneckChannels, kDetectorBottleneckSide, kDetectorBottleneckSide, kDetectorBottleneckSide}, torch::kFloat);
-  const torch::Tensor logits40 = UpsampleHeads(model_->detector->Heads(bottleneck));
+  const torch::Tensor logits20 = model_->detector->Heads(bottleneck).contiguous();
+  volumes->head_logits20.assign(logits20.data_ptr<float>(), logits20.data_ptr<float>() + logits20.numel());
+}
+
+void TorchGraspNetworks::DetectHeads(DetectorVolumes* volumes) const {
+  DetectHeadLogits(volumes);
+  torch::NoGradGuard no_grad;
+  const int64_t s20 = volumes->side / 2;
+  const torch::Tensor logits20 = torch::from_blob(volumes->head_logits20.data(), {1, kHeadChannels, s20, s20, s20}, torch::kFloat);
+  const torch::Tensor logits40 = UpsampleHeads(logits20);
   DecodeHeads(logits40[0].reshape({kHeadChannels, -1}), volumes);
+}
+
+void TorchGraspNetworks::DecodeHeadsAt(DetectorVolumes* volumes, const std::vector<Eigen::Vector3d>& p_W) const {
+  const int side = volumes != nullptr ? volumes->side : 0, s20 = side / 2;
+  if (volumes == nullptr || side % 2 != 0 ||
+      volumes->head_logits20.size() != static_cast<size_t>(kHeadChannels) * s20 * s20 * s20)
+    throw twinpick::InputError("DecodeHeadsAt", "volumes.head_logits20",
+                               "must hold 7 x (side/2)^3 values (from DetectHeadLogits)");
+  const int64_t n = static_cast<int64_t>(side) * side * side;
+  if (static_cast<int64_t>(volumes->validness.size()) != n) ResizeHeadFields(n, volumes);
+  for (const Eigen::Vector3d& p : p_W) {
+    // The voxel as the planner's ScoresAt and the critic's VoxelIndexAt find it.
+    const Eigen::Vector3d u = (p - volumes->origin_W_m) / volumes->voxel_m;
+    const int i = static_cast<int>(std::floor(u.x())), j = static_cast<int>(std::floor(u.y())),
+              k = static_cast<int>(std::floor(u.z()));
+    if (i < 0 || j < 0 || k < 0 || i >= side || j >= side || k >= side) continue;
+    float logit[kHeadChannels];
+    UpsampledLogitsAt(volumes->head_logits20.data(), s20, i, j, k, logit);
+    DecodeVoxel(logit, (static_cast<int64_t>(i) * side + j) * side + k, volumes);
+  }
 }
 
 Eigen::VectorXf ConditionVector(const DetectorVolumes& volumes, int grs_bin, bool bin_conditioning) {

@@ -43,6 +43,7 @@ struct DetectorVolumes {
   std::vector<float> scene_embedding; // kSceneEmbeddingSize
   std::vector<float> scene_tsdf, target_tsdf;  // the input volumes (side^3 each; the pose critic probes them)
   std::vector<float> bottleneck;      // the encoder's features, kDetectorBottleneckSize (DetectHeads' input)
+  std::vector<float> head_logits20;   // the FF heads' logits on the 20^3 cells, 7 x 20^3 (DetectHeadLogits)
   Eigen::Vector3d Centre_W() const { return origin_W_m + Eigen::Vector3d::Constant(0.5 * side * voxel_m); }
 };
 
@@ -96,6 +97,15 @@ class GraspNetworks {
   // The decoder and FF heads from volumes->bottleneck: fills validness, grs_N, quat_wxyz, width_m
   // (the same values as Detect). Throws twinpick::InputError when the bottleneck is missing.
   virtual void DetectHeads(DetectorVolumes* volumes) const = 0;
+  // DetectHeads in two parts, for a planner that reads the head volumes at a few voxels only: the
+  // decoder and the heads' logits on the 20^3 cells (volumes->head_logits20; most of the heads'
+  // work is the upsampling to 40^3 and the decoding that this skips), then the voxels of the points
+  // p_W (floor((p_W - origin_W_m) / voxel_m); points outside the cube are skipped) decoded from
+  // them: the same values DetectHeads gives there. The first DecodeHeadsAt sizes validness, grs_N,
+  // quat_wxyz and width_m to side^3 (zeros where nothing was decoded). Throw
+  // twinpick::InputError when the bottleneck or head_logits20 is missing.
+  virtual void DetectHeadLogits(DetectorVolumes* volumes) const = 0;
+  virtual void DecodeHeadsAt(DetectorVolumes* volumes, const std::vector<Eigen::Vector3d>& p_W) const = 0;
 
   // Denoising twists for a batch of hand poses at step k in [1, kDiffusionSteps] (k = K: pure
   // noise, k = 1: the last step), conditioned on a GRS bin in [0, kNumGrsBins) or -1 (no bin). With

@@ -18,6 +18,8 @@ class TorchGraspNetworks final : public GraspNetworks {
 
   DetectorVolumes DetectEncoder(const perception::TsdfGrid& scene, const perception::TsdfGrid& target) const override;
   void DetectHeads(DetectorVolumes* volumes) const override;
+  void DetectHeadLogits(DetectorVolumes* volumes) const override;
+  void DecodeHeadsAt(DetectorVolumes* volumes, const std::vector<Eigen::Vector3d>& p_W) const override;
   std::vector<Vector6d> DenoisingTwists(const DetectorVolumes& volumes, const std::vector<Eigen::Isometry3d>& X_WH,
                                         int k, int grs_bin, std::mt19937_64* noise) const override;
   std::unique_ptr<PoseDenoiser> MakeDenoiser(const DetectorVolumes& volumes, int grs_bin) const override;
@@ -44,6 +46,10 @@ class TorchGraspNetworks final : public GraspNetworks {
 
 // Decodes the 40^3 head logits [7, 40^3] (batch element taken) into DetectorVolumes' head fields.
 void DecodeHeads(const torch::Tensor& logits40, DetectorVolumes* out);
+// The 7 logits at fine voxel (i, j, k) of the 2x trilinear upsampling (align_corners false) of
+// logits20 [7][side20^3]: the arithmetic of LibTorch's upsample_trilinear3d (tests compare them bit
+// for bit).
+void UpsampledLogitsAt(const float* logits20, int side20, int i, int j, int k, float* out7);
 // The 7 decoded head values at storage index `voxel` of volumes (validness, GRS / 10 N, quaternion,
 // width / 0.085 m): the critic's head features; zeros for voxel -1.
 void HeadFeaturesAt(const DetectorVolumes& volumes, int voxel, float* out7);

@@ -45,21 +45,28 @@ torch::Tensor Conv3d(const torch::Tensor& x, const torch::Tensor& w, const torch
   return torch::conv3d(x, w, b, {stride, stride, stride}, {pad, pad, pad});
 }
 
-torch::Tensor UpsampleConvParity(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b) {
+ParityKernel FoldParityKernel(const torch::Tensor& w, const torch::Tensor& b) {
   // W_fold[p, q, r, o, i, a, b, c] = sum_{d,e,f} A[p,a,d] A[q,b,e] A[r,c,f] w[o, i, d, e, f].
   const int64_t O = w.size(0), I = w.size(1), k = w.size(2);
   const torch::Tensor A = FoldMatrix(static_cast<int>(k)).to(w.dtype());
   torch::Tensor wf = torch::einsum("oidef,pad->oipaef", {w, A});
   wf = torch::einsum("oipaef,qbe->oipqabf", {wf, A});
   wf = torch::einsum("oipqabf,rcf->pqroiabc", {wf, A});
-  wf = wf.reshape({8 * O, I, 3, 3, 3});
-  const torch::Tensor bf = b.repeat({8});
+  return {wf.reshape({8 * O, I, 3, 3, 3}), b.repeat({8})};
+}
+
+torch::Tensor ApplyParityKernel(const torch::Tensor& x, const ParityKernel& kernel) {
   // One convolution with 8 x O outputs, then the parities interleaved into the fine grid.
-  const torch::Tensor y = Conv3d(x, wf, bf, 1, 1);
+  const int64_t O = kernel.w.size(0) / 8;
+  const torch::Tensor y = Conv3d(x, kernel.w, kernel.b, 1, 1);
   const int64_t B = x.size(0), n0 = x.size(2), n1 = x.size(3), n2 = x.size(4);
   return y.view({B, 2, 2, 2, O, n0, n1, n2})
       .permute({0, 4, 5, 1, 6, 2, 7, 3})
       .reshape({B, O, 2 * n0, 2 * n1, 2 * n2});
+}
+
+torch::Tensor UpsampleConvParity(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b) {
+  return ApplyParityKernel(x, FoldParityKernel(w, b));
 }
 
 torch::Tensor UpsampleConvReference(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b) {
@@ -100,9 +107,24 @@ torch::Tensor DetectorNetImpl::Encode(const torch::Tensor& volumes) {
 torch::Tensor DetectorNetImpl::Heads(const torch::Tensor& bottleneck) {
   // Decoder 5 -> 10 -> 20 (nearest upsample + conv, parity-folded), then the 1x1 heads.
   torch::Tensor x = torch::relu(Conv3d(bottleneck, w_[3], b_[3], 1, 1));
-  x = torch::relu(UpsampleConvParity(x, w_[4], b_[4]));
-  x = torch::relu(UpsampleConvParity(x, w_[5], b_[5]));
+  x = torch::relu(ApplyParityKernel(x, UpsampleKernel(4)));
+  x = torch::relu(ApplyParityKernel(x, UpsampleKernel(5)));
   return torch::conv3d(x, w_[7], b_[7]);
+}
+
+ParityKernel DetectorNetImpl::UpsampleKernel(int conv) {
+  if (torch::GradMode::is_enabled()) return FoldParityKernel(w_[conv], b_[conv]);
+  const std::lock_guard<std::mutex> lock(kernel_mutex_);
+  CachedKernel& c = kernels_[conv - 4];
+  const torch::Tensor& w = w_[conv];
+  const torch::Tensor& b = b_[conv];
+  if (c.w_data != w.data_ptr() || c.w_version != w._version() || c.b_version != b._version()) {
+    c.kernel = FoldParityKernel(w, b);
+    c.w_data = w.data_ptr();
+    c.w_version = w._version();
+    c.b_version = b._version();
+  }
+  return c.kernel;
 }
 
 torch::Tensor DetectorNetImpl::Embed(const torch::Tensor& bottleneck) {

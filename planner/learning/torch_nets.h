@@ -9,6 +9,8 @@
 // embedding: 64->128 k5 valid conv over the 5^3 bottleneck. Diffusion: MLP 190 -> 256 x 3 (SiLU) -> 6.
 #include <torch/torch.h>
 
+#include <array>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -31,7 +33,14 @@ enum class ConvPath { kDefault, kOneDnn };
 void SetConvPath(ConvPath path);
 ConvPath GetConvPath();
 torch::Tensor Conv3d(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b, int stride, int pad);
-// conv(nearest_upsample_x2(x), w, pad k/2) computed as 8 parity convolutions on x.
+// conv(nearest_upsample_x2(x), w, pad k/2) computed as 8 parity convolutions on x: the kernel
+// folded once per weight (ParityKernel of w [O, I, k, k, k], b [O]: [8 O, I, 3, 3, 3], [8 O]),
+// then one k3 convolution on the coarse grid with the parities interleaved.
+struct ParityKernel {
+  torch::Tensor w, b;
+};
+ParityKernel FoldParityKernel(const torch::Tensor& w, const torch::Tensor& b);
+torch::Tensor ApplyParityKernel(const torch::Tensor& x, const ParityKernel& kernel);
 torch::Tensor UpsampleConvParity(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b);
 // The reference: the upsample materialised, then the convolution.
 torch::Tensor UpsampleConvReference(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b);
@@ -51,7 +60,17 @@ class DetectorNetImpl : public torch::nn::Module {
   std::vector<torch::Tensor> HeadParameters();            // the FF heads only
  private:
   torch::Tensor AddConv(const std::string& name, int in, int out, int k);
+  // conv's parity kernel: folded afresh while autograd records (training), else the one folded
+  // when its weights last changed (their version counters; folding is ~45 % of the heads' time).
+  ParityKernel UpsampleKernel(int conv);
   std::vector<torch::Tensor> w_, b_;   // enc1..3, dec1..3, embed, heads
+  struct CachedKernel {
+    ParityKernel kernel;
+    const void* w_data = nullptr;
+    int64_t w_version = -1, b_version = -1;
+  };
+  std::mutex kernel_mutex_;
+  std::array<CachedKernel, 2> kernels_;  // dec2, dec3
 };
 TORCH_MODULE(DetectorNet);
 

@@ -70,9 +70,11 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
   // thread (LibTorch's state is warm here), while a worker finds the seeds of the initial
   // configurations (two IKs, no network: above the target's top, the highest cloud point, and
   // above the place). The decoder and FF heads (validness, GRS: only the selection reads them)
-  // run on this thread beside the first bin's candidates (below).
+  // run on this thread beside the first bin's candidates (below), up to the heads' logits on the
+  // 20^3 cells: each bin's selection decodes the few voxels it reads from them.
   learning::DetectorVolumes detected;
   bool heads_pending = request.volumes == nullptr;
+  const bool decode_at_candidates = heads_pending;
   Eigen::Vector3d p_top = perception.p_target_W_m;
   for (const Eigen::Vector3d& p : perception.target_cloud_W_m) p_top.z() = std::max(p_top.z(), p.z());
   InitialSeeds seeds;
@@ -257,7 +259,7 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
     t0 = Clock::now();
     const auto detect_heads = [&] {
       const auto t_heads = Clock::now();
-      request.networks->DetectHeads(&detected);
+      request.networks->DetectHeadLogits(&detected);
       heads_s = Since(t_heads);
     };
     parallel::ParallelForBeside(heads_pending ? std::function<void()>(detect_heads) : nullptr, n, threads, [&](int i) {
@@ -287,6 +289,11 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
     // Selection before the polish (which holds the pick TCP where the reverse process left it):
     // the validness mask at the pick TCP voxel, the pose critic, the GRS sort.
     t0 = Clock::now();
+    if (decode_at_candidates) {
+      std::vector<Eigen::Vector3d> p_pick_W;
+      for (const DenoisingProblem& p : problems) p_pick_W.push_back(p.HandPose(0).translation());
+      request.networks->DecodeHeadsAt(&detected, p_pick_W);
+    }
     std::vector<Survivor> survivors;  // inside the cube, voxel validness
     for (size_t i = 0; i < problems.size(); ++i) {
       PlanCandidate c;

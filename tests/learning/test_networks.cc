@@ -94,6 +94,45 @@ TEST(GraspNetworks, EncoderThenHeadsOnAnotherThreadGiveDetectsVolumes) {
   EXPECT_THROW(nets->DetectHeads(nullptr), twinpick::InputError);
 }
 
+// Every voxel centre of the 40^3 cube of v, in storage order.
+std::vector<Eigen::Vector3d> VoxelCentres(const DetectorVolumes& v) {
+  std::vector<Eigen::Vector3d> p;
+  for (int i = 0; i < v.side; ++i)
+    for (int j = 0; j < v.side; ++j)
+      for (int k = 0; k < v.side; ++k) p.push_back(v.origin_W_m + v.voxel_m * Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5));
+  return p;
+}
+
+// The heads' logits, then a few voxels decoded from them, equal DetectHeads there bit for bit.
+void ExpectDecodedAtEqualsDetect(const GraspNetworks& nets) {
+  const TsdfGrid scene = BlobGrid(false), target = BlobGrid(true);
+  const DetectorVolumes whole = nets.Detect(scene, target);
+  DetectorVolumes lazy = nets.DetectEncoder(scene, target);
+  nets.DetectHeadLogits(&lazy);
+  EXPECT_EQ(lazy.head_logits20.size(), static_cast<size_t>(7 * 20 * 20 * 20));
+  EXPECT_TRUE(lazy.validness.empty());
+  // Two voxels first (the rest stay zero), then every voxel, the border ones included.
+  const std::vector<Eigen::Vector3d> all = VoxelCentres(lazy);
+  nets.DecodeHeadsAt(&lazy, {all[0], all[12345], lazy.origin_W_m - Eigen::Vector3d::Constant(0.01)});
+  ASSERT_EQ(lazy.validness.size(), whole.validness.size());
+  EXPECT_EQ(lazy.validness[12345], whole.validness[12345]);
+  EXPECT_EQ(lazy.grs_N[0], whole.grs_N[0]);
+  EXPECT_EQ(lazy.validness[12346], 0.0f);
+  nets.DecodeHeadsAt(&lazy, all);
+  EXPECT_EQ(lazy.validness, whole.validness);
+  EXPECT_EQ(lazy.grs_N, whole.grs_N);
+  EXPECT_EQ(lazy.quat_wxyz, whole.quat_wxyz);
+  EXPECT_EQ(lazy.width_m, whole.width_m);
+  // Without the logits: a clear error.
+  DetectorVolumes empty = nets.DetectEncoder(scene, target);
+  EXPECT_THROW(nets.DecodeHeadsAt(&empty, all), twinpick::InputError);
+}
+
+TEST(GraspNetworks, HeadsDecodedAtAFewVoxelsEqualDetectBitForBit) {
+  ExpectDecodedAtEqualsDetect(*GraspNetworks::CreateUntrained(8));
+  ExpectDecodedAtEqualsDetect(*GraspNetworks::Load(DefaultWeightsPath()));  // the shipped weights
+}
+
 TEST(GraspNetworks, UntrainedIsDeterministicFromSeed) {
   const auto a = GraspNetworks::CreateUntrained(11), b = GraspNetworks::CreateUntrained(11),
              c = GraspNetworks::CreateUntrained(12);

@@ -410,6 +410,12 @@ CollisionModel::~CollisionModel() = default;
 CollisionModel::CollisionModel(CollisionModel&&) noexcept = default;
 CollisionModel& CollisionModel::operator=(CollisionModel&&) noexcept = default;
 
+CollisionModel CollisionModel::Clone() const {
+  CollisionModel copy;
+  copy.impl_ = std::make_unique<Impl>(*impl_);
+  return copy;
+}
+
 int CollisionModel::AddPointCloud(const std::vector<Eigen::Vector3d>& points_W, double voxel_m, const std::string& name) {
   Shape s;
   s.kind = Kind::kCloud;

@@ -65,6 +65,9 @@ class CollisionModel {
   ~CollisionModel();
   CollisionModel(CollisionModel&&) noexcept;
   CollisionModel& operator=(CollisionModel&&) noexcept;
+  // A copy with its own ignore marks (the shapes' FCL geometry shared, read-only): a second thread
+  // can then query with other shapes ignored at the same time.
+  CollisionModel Clone() const;
 
   // Objects: a point cloud (world, m) downsampled to voxel_m, or a convex hull of vertices.
   // Returns the shape id.
@@ -100,6 +103,7 @@ class CollisionModel {
   static double CloudPointRadius(double voxel_m) { return 0.5 * voxel_m; }
 
  private:
+  CollisionModel() = default;  // Clone's
   int AddFclConvex(const std::vector<Eigen::Vector3d>& vertices_W, const std::vector<int>& faces, const std::string& name);
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -165,6 +165,13 @@ class SeededPathSimplifier : public og::PathSimplifier {
     rng_.setLocalSeed(seed);
   }
 };
+// time_s of wall time, or until stop_when (when given) says stop.
+ob::PlannerTerminationCondition Budget(double time_s, const std::function<bool()>& stop_when) {
+  if (!stop_when) return ob::timedPlannerTerminationCondition(time_s);
+  return ob::plannerOrTerminationCondition(ob::timedPlannerTerminationCondition(time_s),
+                                           ob::PlannerTerminationCondition(stop_when));
+}
+
 std::uint_fast32_t OmplSeed(std::uint64_t seed) { return static_cast<std::uint_fast32_t>(seed == 0 ? 1 : seed); }
 
 // LazyPRM with a separate roadmap-growing step whose milestones are checked (and marked valid)
@@ -314,7 +321,7 @@ JointPathPlanner::~JointPathPlanner() = default;
 
 int JointPathPlanner::GrowRoadmap(double time_s) {
   const unsigned long cap = impl_->prm->milestoneCount() + static_cast<unsigned long>(impl_->options.roadmap_milestones);
-  if (time_s > 0.0 && impl_->options.roadmap_milestones > 0) impl_->prm->Grow(ob::timedPlannerTerminationCondition(time_s), cap);
+  if (time_s > 0.0 && impl_->options.roadmap_milestones > 0) impl_->prm->Grow(Budget(time_s, impl_->options.stop_when), cap);
   return roadmap_vertices();
 }
 
@@ -356,7 +363,7 @@ PrmResult JointPathPlanner::Plan(const Vector7d& q_from, const Vector7d& q_to) {
     pdef->setStartAndGoalStates(from, to);
     im.prm->clearQuery();
     im.prm->setProblemDefinition(pdef);
-    const ob::PlannerStatus status = im.prm->solve(ob::timedPlannerTerminationCondition(im.options.solve_time_s));
+    const ob::PlannerStatus status = im.prm->solve(Budget(im.options.solve_time_s, im.options.stop_when));
     if (status != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution()) {
       std::ostringstream m;
       m << "no joint path within " << im.options.solve_time_s << " s (" << status.asString() << ", roadmap "

@@ -4,10 +4,14 @@
 #include "planner/motion/pick_place_motion.h"
 
 #include <algorithm>
+#include <array>
+#include <atomic>
 #include <chrono>
+#include <functional>
 #include <string>
 #include <vector>
 
+#include "planner/parallel/parallel_for.h"
 #include "common/input_error.h"
 
 namespace twinpick::planner::motion {
@@ -70,88 +74,145 @@ PickPlaceMotion BuildPickPlaceMotion(const kinematics::ArmKinematics& kin, kinem
   if (!(options.close_dwell_s > 0.0) || !(options.open_dwell_s > 0.0))
     throw twinpick::InputError("pick-place motion", "close_dwell_s/open_dwell_s", "must be > 0 s");
   if (!(options.transfer_tcp_drop_m >= 0.0)) throw twinpick::InputError("pick-place motion", "transfer_tcp_drop_m", "must be >= 0 m");
+  if (options.threads < 0) throw twinpick::InputError("pick-place motion", "threads", "must be >= 0 (0 = all cores)");
 
   const auto t_total = Clock::now();
   PickPlaceMotion motion;
-  twinpick::JointTrajectory& traj = motion.trajectory;
   const auto& q = configs.q_rad;  // 0 pick, 1 pick approach, 2 pick entry, 3 place, 4 place approach, 5 place entry
-  TargetIgnore ignore(collision, options.target_shape);
-  const auto fail = [&](const std::string& stage, const std::string& message) {
-    motion.ok = false;
-    motion.failed_stage = stage;
-    motion.message = stage + ": " + message;
-    motion.timings_s["total"] = Seconds(t_total);
-    return motion;
+
+  // The stages in the order they are planned; a failure reports the first one in this order that
+  // failed, so the pick segments come first (they fail far more often than the roadmap to the pick
+  // entry and cost less). A stage after a failed one is not started, a roadmap search after one
+  // stops: the outcome is the serial order's whatever runs beside what.
+  enum Stage { kPickApproach, kLift, kFromStart, kTransfer, kPlaceApproach, kRetreat, kToEnd, kNumStages };
+  static const char* const kStageNames[kNumStages] = {"pick_approach",  "lift",    "from_start", "transfer",
+                                                      "place_approach", "retreat", "to_end"};
+  std::atomic<int> first_failed{kNumStages};
+  std::array<std::string, kNumStages> failure;
+  std::array<double, kNumStages> stage_s;
+  stage_s.fill(-1.0);  // not run
+  const auto failed_before = [&](int stage) { return first_failed.load() < stage; };
+  // Runs `work` (true: done) as `stage` unless an earlier stage failed; records its time.
+  const auto run = [&](int stage, const std::function<bool(std::string*)>& work) {
+    if (failed_before(stage)) return false;
+    const auto t = Clock::now();
+    std::string why;
+    const bool ok = work(&why);
+    stage_s[stage] = Seconds(t);
+    if (ok) return true;
+    failure[stage] = why;
+    for (int seen = first_failed.load(); stage < seen && !first_failed.compare_exchange_weak(seen, stage);) {
+    }
+    return false;
   };
 
-  // The straight pick segments first: they fail far more often than the roadmap to the pick
-  // entry and cost less, and they start from the entry configuration, not from that path's end.
+  CartesianResult approach, lift, place, retreat;
+  PrmResult to_pick, transfer, to_end;
+  Eigen::Isometry3d X_W_lift = Eigen::Isometry3d::Identity();
+  std::unique_ptr<JointPathPlanner> start_planner;  // from_start's roadmap, reused by to_end
+
+  // The stages before to_end, each on the collision model it is given.
+  using StageWork = std::function<bool(kinematics::CollisionModel&, std::string*)>;
+  std::array<StageWork, kToEnd> work;
   // pick_approach: entry -> approach -> grasp, straight, gripper open, target ignored by links 6-7.
-  auto t = Clock::now();
-  ignore.Set(true);
-  const CartesianResult approach = TrackThrough(kin, collision, q[2], {kin.TcpPose(q[1]), kin.TcpPose(q[0])}, options.cartesian);
-  motion.timings_s["pick_approach"] = Seconds(t);
-  if (!approach.ok) return fail("pick_approach", approach.message);
-
-  // lift: straight up from the grasp to the entry height, gripper closed.
-  t = Clock::now();
-  Eigen::Isometry3d X_W_lift = kin.TcpPose(approach.q_path.back());
-  X_W_lift.translation().z() = kin.TcpPose(q[2]).translation().z();
-  const CartesianResult lift = TrackThrough(kin, collision, approach.q_path.back(), {X_W_lift}, options.cartesian);
-  motion.timings_s["lift"] = Seconds(t);
-  if (!lift.ok) return fail("lift", lift.message);
-  ignore.Set(false);
-
+  work[kPickApproach] = [&](kinematics::CollisionModel& model, std::string* why) {
+    TargetIgnore ignore(model, options.target_shape);
+    ignore.Set(true);
+    approach = TrackThrough(kin, model, q[2], {kin.TcpPose(q[1]), kin.TcpPose(q[0])}, options.cartesian);
+    *why = approach.message;
+    return approach.ok;
+  };
+  // lift: straight up from the grasp to the entry height, gripper closed, target ignored as above.
+  work[kLift] = [&](kinematics::CollisionModel& model, std::string* why) {
+    TargetIgnore ignore(model, options.target_shape);
+    ignore.Set(true);
+    X_W_lift = kin.TcpPose(approach.q_path.back());
+    X_W_lift.translation().z() = kin.TcpPose(q[2]).translation().z();
+    lift = TrackThrough(kin, model, approach.q_path.back(), {X_W_lift}, options.cartesian);
+    *why = lift.message;
+    return lift.ok;
+  };
   // from_start: joint-space path to the pick entry (target shape an obstacle like any other).
-  t = Clock::now();
-  JointPathPlanner planner(kin, collision, options.prm);
-  const PrmResult to_pick = planner.Plan(q_start, q[2]);
-  motion.timings_s["from_start"] = Seconds(t);
-  if (!to_pick.ok) return fail("from_start", to_pick.message);
+  work[kFromStart] = [&](kinematics::CollisionModel& model, std::string* why) {
+    PrmOptions start_options = options.prm;
+    start_options.stop_when = [&] { return failed_before(kFromStart); };
+    start_planner = std::make_unique<JointPathPlanner>(kin, model, start_options);
+    to_pick = start_planner->Plan(q_start, q[2]);
+    *why = to_pick.message;
+    return to_pick.ok;
+  };
+  // transfer: joint-space path lift -> place entry; the carried object's capsules (when given)
+  // are checked with every state, and the TCP is kept above a floor below the two heights.
+  work[kTransfer] = [&](kinematics::CollisionModel& model, std::string* why) {
+    PrmOptions transfer_options = options.prm;
+    transfer_options.tcp_floor_z_m =
+        std::min(X_W_lift.translation().z(), kin.TcpPose(q[5]).translation().z()) - options.transfer_tcp_drop_m;
+    transfer_options.carried.capsules_T = options.carried_capsules_T;
+    transfer_options.carried.ignored_shape = options.target_shape;
+    transfer_options.stop_when = [&] { return failed_before(kTransfer); };
+    JointPathPlanner transfer_planner(kin, model, transfer_options);
+    transfer = transfer_planner.Plan(lift.q_path.back(), q[5]);
+    *why = transfer.message;
+    return transfer.ok;
+  };
+  // place_approach: place entry -> approach -> place, straight, gripper closed.
+  work[kPlaceApproach] = [&](kinematics::CollisionModel& model, std::string* why) {
+    place = TrackThrough(kin, model, q[5], {kin.TcpPose(q[4]), kin.TcpPose(q[3])}, options.cartesian);
+    *why = place.message;
+    return place.ok;
+  };
+  // retreat: back along the approach axis, then up to the place entry, gripper open.
+  work[kRetreat] = [&](kinematics::CollisionModel& model, std::string* why) {
+    retreat = TrackThrough(kin, model, place.q_path.back(), {kin.TcpPose(q[4]), kin.TcpPose(q[5])}, options.cartesian);
+    *why = retreat.message;
+    return retreat.ok;
+  };
+  // Stages in turn on `model` until one fails.
+  const auto run_all = [&](std::initializer_list<int> stages, kinematics::CollisionModel& model) {
+    for (const int stage : stages)
+      if (!run(stage, [&](std::string* why) { return work[stage](model, why); })) return;
+  };
+  // Two threads: the pick side (approach, lift, transfer) on a copy of the model with its own
+  // ignore marks, beside the start and place side (from_start, place approach, retreat) on the
+  // caller's; one thread: every stage in order on the caller's.
+  if (parallel::ResolveThreads(options.threads) >= 2) {
+    kinematics::CollisionModel pick_model = collision.Clone();
+    parallel::ParallelFor(2, 2, [&](int side) {
+      if (side == 0) run_all({kPickApproach, kLift, kTransfer}, pick_model);
+      else run_all({kFromStart, kPlaceApproach, kRetreat}, collision);
+    });
+  } else {
+    run_all({kPickApproach, kLift, kFromStart, kTransfer, kPlaceApproach, kRetreat}, collision);
+  }
+  // to_end: joint-space path to the end configuration (the from_start roadmap reused).
+  run(kToEnd, [&](std::string* why) {
+    to_end = start_planner->Plan(retreat.q_path.back(), q_end);
+    *why = to_end.message;
+    return to_end.ok;
+  });
+  for (int s = 0; s < kNumStages; ++s)
+    if (stage_s[s] >= 0.0) motion.timings_s[kStageNames[s]] = stage_s[s];
+  motion.timings_s["total"] = Seconds(t_total);
+  if (first_failed.load() < kNumStages) {
+    const int s = first_failed.load();
+    motion.ok = false;
+    motion.failed_stage = kStageNames[s];
+    motion.message = motion.failed_stage + ": " + failure[s];
+    return motion;
+  }
 
-  // The trajectory in path order: from_start, the approach, close + dwell, the lift.
+  // The trajectory in path order: from_start, the approach, close + dwell, the lift, the transfer,
+  // the place approach, open + dwell, the retreat, to_end.
+  twinpick::JointTrajectory& traj = motion.trajectory;
   AppendTimedPath(to_pick.q_path, 0.0, options.timing, &traj);
   AppendTimedPath(approach.q_path, 0.0, options.timing, &traj);
   AppendDwell(options.close_dwell_s, 1.0, &traj);
   AppendTimedPath(lift.q_path, 1.0, options.timing, &traj);
-
-  // transfer: joint-space path lift -> place entry; the carried object's capsules (when given)
-  // are checked with every state, and the TCP is kept above a floor below the two heights.
-  t = Clock::now();
-  PrmOptions transfer_options = options.prm;
-  transfer_options.tcp_floor_z_m =
-      std::min(X_W_lift.translation().z(), kin.TcpPose(q[5]).translation().z()) - options.transfer_tcp_drop_m;
-  transfer_options.carried.capsules_T = options.carried_capsules_T;
-  transfer_options.carried.ignored_shape = options.target_shape;
-  JointPathPlanner transfer_planner(kin, collision, transfer_options);
-  const PrmResult transfer = transfer_planner.Plan(lift.q_path.back(), q[5]);
-  motion.timings_s["transfer"] = Seconds(t);
-  if (!transfer.ok) return fail("transfer", transfer.message);
   AppendTimedPath(transfer.q_path, 1.0, options.timing, &traj);
-
-  // place_approach: place entry -> approach -> place, straight, gripper closed.
-  t = Clock::now();
-  const CartesianResult place = TrackThrough(kin, collision, q[5], {kin.TcpPose(q[4]), kin.TcpPose(q[3])}, options.cartesian);
-  motion.timings_s["place_approach"] = Seconds(t);
-  if (!place.ok) return fail("place_approach", place.message);
   AppendTimedPath(place.q_path, 1.0, options.timing, &traj);
   AppendDwell(options.open_dwell_s, 0.0, &traj);
-
-  // retreat: back along the approach axis, then up to the place entry, gripper open.
-  t = Clock::now();
-  const CartesianResult retreat =
-      TrackThrough(kin, collision, place.q_path.back(), {kin.TcpPose(q[4]), kin.TcpPose(q[5])}, options.cartesian);
-  motion.timings_s["retreat"] = Seconds(t);
-  if (!retreat.ok) return fail("retreat", retreat.message);
   AppendTimedPath(retreat.q_path, 0.0, options.timing, &traj);
-
-  // to_end: joint-space path to the end configuration (same model as from_start: roadmap reused).
-  t = Clock::now();
-  const PrmResult to_end = planner.Plan(retreat.q_path.back(), q_end);
-  motion.timings_s["to_end"] = Seconds(t);
-  if (!to_end.ok) return fail("to_end", to_end.message);
   AppendTimedPath(to_end.q_path, 0.0, options.timing, &traj);
-
   motion.ok = true;
   motion.timings_s["total"] = Seconds(t_total);
   motion.message = "pick-and-place motion of " + std::to_string(traj.size()) + " knots, " +

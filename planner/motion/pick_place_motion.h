@@ -5,6 +5,7 @@
 // Panda's velocity and (conservative) acceleration limits, gripper close/open with dwell.
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <map>
 #include <memory>
@@ -86,6 +87,9 @@ struct PrmOptions {
   int roadmap_milestones = 1000;
   // (added, issue 10) The object in the hand during a transfer; empty = none.
   CarriedObject carried;
+  // Optional: polled while the roadmap grows and while a query searches; true stops them (the
+  // query fails). BuildPickPlaceMotion stops a search whose result can no longer matter.
+  std::function<bool()> stop_when;
 };
 
 struct PrmResult {
@@ -179,6 +183,10 @@ struct PickPlaceMotionOptions {
   // (added, issue 10) The carried object's capsules (TCP frame), checked during the transfer;
   // its ignored_shape is set to target_shape. Empty: only the TCP floor above keeps it clear.
   std::vector<CarriedCapsule> carried_capsules_T;
+  // Threads for the stages (0 = all cores): with two, the pick side (approach, lift, transfer)
+  // runs on a copy of the collision model beside the start and place side (from_start, place
+  // approach, retreat); the motion is the same for any count.
+  int threads = 1;
 };
 
 struct PickPlaceMotion {

@@ -150,6 +150,7 @@ PickPlaceResult BaselinePlanner::Plan(const PickPlaceRequest& request) const {
           .q_rad;
   motion::PickPlaceMotionOptions motion_options = o.motion;
   motion_options.target_shape = world.target_shape;
+  motion_options.threads = parallel::ResolveThreads(o.threads);  // the two sides of each motion
   FailureClass last_failure = FailureClass::kInvalidGrasp;
   std::string last_message = "no grasp's hand region holds the target's cloud";
   double hand_region_s = 0.0, pick_s = 0.0, place_s = 0.0, motion_s = 0.0;

@@ -103,6 +103,7 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
     bins.push_back(-1);
   motion::PickPlaceMotionOptions motion_options = o.motion;
   motion_options.target_shape = world.target_shape;
+  motion_options.threads = threads;  // the two sides of each motion
   // The network's steps the reverse process evaluates (every k of the K-step schedule by default).
   const std::vector<int> schedule = learning::ReverseSchedule(o.denoising_steps);
   BinOutcome last;

@@ -4,6 +4,8 @@
 // target's collision ignores restored afterwards.
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 #include <cmath>
 
 #include "tests/motion/motion_fixture.h"
@@ -148,6 +150,56 @@ TEST(PickPlaceMotion, FailureNamesTheStage) {
   diffik::PickPlaceConfigurations unsolved = configs;
   unsolved.ok = false;
   EXPECT_THROW(BuildPickPlaceMotion(*p.cell.kin, *p.cell.collision, unsolved, ReadyQ(), ReadyQ(), options), twinpick::InputError);
+}
+
+TEST(PickPlaceMotion, TwoThreadsGiveTheSerialMotionAndFailures) {
+  // The pick side beside the start and place side: the same knots, and the first failure in the
+  // serial order whichever side fails first.
+  PickCell p = MakePickCell();
+  const auto configs = SolveConfigurations(p);
+  ASSERT_TRUE(configs.ok) << configs.message;
+  PickPlaceMotionOptions serial;
+  serial.target_shape = p.target_shape;
+  PickPlaceMotionOptions two = serial;
+  two.threads = 2;
+  const auto build = [&](const diffik::PickPlaceConfigurations& c, const Vector7d& q_start, const PickPlaceMotionOptions& o) {
+    return BuildPickPlaceMotion(*p.cell.kin, *p.cell.collision, c, q_start, ReadyQ(), o);
+  };
+  const PickPlaceMotion a = build(configs, ReadyQ(), serial), b = build(configs, ReadyQ(), two);
+  ASSERT_TRUE(a.ok && b.ok) << a.message << " / " << b.message;
+  ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
+  for (size_t k = 0; k < a.trajectory.size(); ++k) {
+    EXPECT_EQ(a.trajectory[k].t_s, b.trajectory[k].t_s) << "knot " << k;
+    EXPECT_EQ(a.trajectory[k].q_rad, b.trajectory[k].q_rad) << "knot " << k;
+    EXPECT_EQ(a.trajectory[k].gripper, b.trajectory[k].gripper) << "knot " << k;
+  }
+  // The caller's model keeps the target (the pick side ignored it on its own copy).
+  kinematics::ArmKinematics::Frames frames;
+  p.cell.kin->ComputeFrames(configs.q_rad[0], &frames);
+  bool target_seen = false;
+  for (const auto& pair : p.cell.collision->ClosePairs(frames, 0.05)) target_seen |= pair.shape == p.target_shape;
+  EXPECT_TRUE(target_seen);
+  // A bad start fails on the place side's first stage; a grasp in the table fails the pick side's
+  // first stage while the roadmap from the (bad) start runs beside it: pick_approach is reported.
+  Vector7d bad_start = ReadyQ();
+  bad_start[3] = 0.0;
+  Eigen::Isometry3d X_low = p.cell.kin->TcpPose(ReadyQ());
+  X_low.translation() = Eigen::Vector3d(0.4, 0.0, -0.03);
+  const diffik::IkResult low = diffik::SolvePoseIk(*p.cell.kin, nullptr, ReadyQ(), X_low, diffik::DiffIkOptions{});
+  ASSERT_TRUE(low.converged) << low.message;
+  diffik::PickPlaceConfigurations in_table = configs;
+  in_table.q_rad[0] = low.q_rad;
+  for (const auto& [c, q_start, stage] : {std::make_tuple(configs, bad_start, "from_start"),
+                                          std::make_tuple(in_table, bad_start, "pick_approach"),
+                                          std::make_tuple(in_table, ReadyQ(), "pick_approach")}) {
+    const PickPlaceMotion f1 = build(c, q_start, serial), f2 = build(c, q_start, two);
+    EXPECT_FALSE(f1.ok);
+    EXPECT_EQ(f1.failed_stage, stage) << f1.message;
+    EXPECT_EQ(f2.failed_stage, f1.failed_stage);
+    EXPECT_EQ(f2.message, f1.message);
+  }
+  two.threads = -1;
+  EXPECT_THROW(build(configs, ReadyQ(), two), twinpick::InputError);
 }
 
 }  // namespace

@@ -13,8 +13,13 @@
 // adding a constraint compresses d = J^T n_p with Givens rotations of J's columns, dropping
 // one restores R's triangle with Givens rotations of R's rows and J's columns.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 #include "planner/qp/dense_qp.h"
 
@@ -159,6 +164,87 @@ inline double Dot(const double* a, const double* b, int len) {
   return v;
 }
 
+#if defined(__x86_64__)
+// The three rotation chains below for rows [lo, lo + 8 k), eight rows at a time in two 4-double
+// AVX registers: the same multiplies, adds and subtracts per element as the two-lane code (no
+// fused multiply-add), so the same bits, twice the rows per dependent step. Return the first row
+// left to the two-lane code.
+__attribute__((target("avx2"))) int DescendingChainAvx(double* M, int ld, int lo, int hi, int first, int last,
+                                                        const double* c, const double* s) {
+  int i = lo;
+  for (; i + 8 <= hi; i += 8) {
+    const double* top = M + static_cast<std::ptrdiff_t>(last) * ld + i;
+    __m256d b0 = _mm256_loadu_pd(top), b1 = _mm256_loadu_pd(top + 4);
+    for (int j = last; j > first; --j) {
+      double* ca = M + static_cast<std::ptrdiff_t>(j - 1) * ld + i;
+      const __m256d cj = _mm256_set1_pd(c[j]), sj = _mm256_set1_pd(s[j]);
+      const __m256d a0 = _mm256_loadu_pd(ca), a1 = _mm256_loadu_pd(ca + 4);
+      _mm256_storeu_pd(ca + ld, _mm256_sub_pd(_mm256_mul_pd(cj, b0), _mm256_mul_pd(sj, a0)));
+      _mm256_storeu_pd(ca + ld + 4, _mm256_sub_pd(_mm256_mul_pd(cj, b1), _mm256_mul_pd(sj, a1)));
+      b0 = _mm256_add_pd(_mm256_mul_pd(cj, a0), _mm256_mul_pd(sj, b0));
+      b1 = _mm256_add_pd(_mm256_mul_pd(cj, a1), _mm256_mul_pd(sj, b1));
+    }
+    double* out = M + static_cast<std::ptrdiff_t>(first) * ld + i;
+    _mm256_storeu_pd(out, b0);
+    _mm256_storeu_pd(out + 4, b1);
+  }
+  return i;
+}
+
+__attribute__((target("avx2"))) int AscendingChainAvx(double* M, int ld, int lo, int hi, int first, int last,
+                                                       const double* c, const double* s) {
+  int i = lo;
+  for (; i + 8 <= hi; i += 8) {
+    const double* bottom = M + static_cast<std::ptrdiff_t>(first) * ld + i;
+    __m256d a0 = _mm256_loadu_pd(bottom), a1 = _mm256_loadu_pd(bottom + 4);
+    for (int j = first; j < last; ++j) {
+      double* ca = M + static_cast<std::ptrdiff_t>(j) * ld + i;
+      const __m256d b0 = _mm256_loadu_pd(ca + ld), b1 = _mm256_loadu_pd(ca + ld + 4);
+      const __m256d cj = _mm256_set1_pd(c[j]), sj = _mm256_set1_pd(s[j]);
+      _mm256_storeu_pd(ca, _mm256_add_pd(_mm256_mul_pd(cj, a0), _mm256_mul_pd(sj, b0)));
+      _mm256_storeu_pd(ca + 4, _mm256_add_pd(_mm256_mul_pd(cj, a1), _mm256_mul_pd(sj, b1)));
+      a0 = _mm256_sub_pd(_mm256_mul_pd(cj, b0), _mm256_mul_pd(sj, a0));
+      a1 = _mm256_sub_pd(_mm256_mul_pd(cj, b1), _mm256_mul_pd(sj, a1));
+    }
+    double* out = M + static_cast<std::ptrdiff_t>(last) * ld + i;
+    _mm256_storeu_pd(out, a0);
+    _mm256_storeu_pd(out + 4, a1);
+  }
+  return i;
+}
+
+__attribute__((target("avx2"))) int SparseChainAvx(double* M, int ld, int lo, int hi, const int* idx, int m,
+                                                    const double* c, const double* s) {
+  int i = lo;
+  for (; i + 8 <= hi; i += 8) {
+    const double* top = M + static_cast<std::ptrdiff_t>(idx[m - 1]) * ld + i;
+    __m256d b0 = _mm256_loadu_pd(top), b1 = _mm256_loadu_pd(top + 4);
+    for (int t = m - 1; t > 0; --t) {
+      double* ca = M + static_cast<std::ptrdiff_t>(idx[t - 1]) * ld + i;
+      double* cb = M + static_cast<std::ptrdiff_t>(idx[t]) * ld + i;
+      const __m256d ct = _mm256_set1_pd(c[t]), st = _mm256_set1_pd(s[t]);
+      const __m256d a0 = _mm256_loadu_pd(ca), a1 = _mm256_loadu_pd(ca + 4);
+      _mm256_storeu_pd(cb, _mm256_sub_pd(_mm256_mul_pd(ct, b0), _mm256_mul_pd(st, a0)));
+      _mm256_storeu_pd(cb + 4, _mm256_sub_pd(_mm256_mul_pd(ct, b1), _mm256_mul_pd(st, a1)));
+      b0 = _mm256_add_pd(_mm256_mul_pd(ct, a0), _mm256_mul_pd(st, b0));
+      b1 = _mm256_add_pd(_mm256_mul_pd(ct, a1), _mm256_mul_pd(st, b1));
+    }
+    double* out = M + static_cast<std::ptrdiff_t>(idx[0]) * ld + i;
+    _mm256_storeu_pd(out, b0);
+    _mm256_storeu_pd(out + 4, b1);
+  }
+  return i;
+}
+
+std::atomic<bool> g_avx_rotations_allowed{true};
+
+// Whether this CPU runs the AVX kernels (asked once), unless a test turned them off.
+bool HasAvx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has && g_avx_rotations_allowed.load(std::memory_order_relaxed);
+}
+#endif
+
 // Applies the chain of rotations j = last..first+1 (descending) to columns of the
 // column-major matrix M (leading dimension ld) over rows [lo, hi): rotation j mixes columns
 // j-1 and j as (c a + s b, c b - s a). Rows are processed four at a time with the carried
@@ -166,6 +252,9 @@ inline double Dot(const double* a, const double* b, int len) {
 void ApplyDescendingChain(double* M, int ld, int lo, int hi, int first, int last, const double* c,
                           const double* s) {
   int i = lo;
+#if defined(__x86_64__)
+  if (HasAvx2()) i = DescendingChainAvx(M, ld, lo, hi, first, last, c, s);
+#endif
   for (; i + 4 <= hi; i += 4) {
     const double* top = M + static_cast<std::ptrdiff_t>(last) * ld + i;
     V2 b0 = Load2(top), b1 = Load2(top + 2);
@@ -198,6 +287,9 @@ void ApplyDescendingChain(double* M, int ld, int lo, int hi, int first, int last
 void ApplyAscendingChain(double* M, int ld, int lo, int hi, int first, int last, const double* c,
                          const double* s) {
   int i = lo;
+#if defined(__x86_64__)
+  if (HasAvx2()) i = AscendingChainAvx(M, ld, lo, hi, first, last, c, s);
+#endif
   for (; i + 4 <= hi; i += 4) {
     const double* bottom = M + static_cast<std::ptrdiff_t>(first) * ld + i;
     V2 a0 = Load2(bottom), a1 = Load2(bottom + 2);
@@ -232,6 +324,9 @@ void ApplyAscendingChain(double* M, int ld, int lo, int hi, int first, int last,
 void ApplySparseChain(double* M, int ld, int lo, int hi, const int* idx, int m, const double* c,
                       const double* s) {
   int i = lo;
+#if defined(__x86_64__)
+  if (HasAvx2()) i = SparseChainAvx(M, ld, lo, hi, idx, m, c, s);
+#endif
   for (; i + 4 <= hi; i += 4) {
     const double* top = M + static_cast<std::ptrdiff_t>(idx[m - 1]) * ld + i;
     V2 b0 = Load2(top), b1 = Load2(top + 2);
@@ -852,5 +947,15 @@ QpResult DenseQpSolver::Resolve(const QpProblem& problem, const QpOptions& optio
   if (ws.m_in != m_in) ws.ResizeInequalities(m_in);
   return GoldfarbIdnani(problem, options, ws).Rerun();
 }
+
+namespace detail {
+void SetAvxRotations(bool allowed) {
+#if defined(__x86_64__)
+  g_avx_rotations_allowed.store(allowed);
+#else
+  (void)allowed;
+#endif
+}
+}  // namespace detail
 
 }  // namespace twinpick::planner::qp

@@ -82,4 +82,10 @@ class DenseQpSolver {
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
+namespace detail {
+// Tests only: whether the Givens rotation chains may use the CPU's 4-double AVX registers (the
+// default, where the CPU has AVX2) or only the 2-double SSE2 code; both give the same bits.
+void SetAvxRotations(bool allowed);
+}  // namespace detail
+
 }  // namespace twinpick::planner::qp

@@ -299,6 +299,29 @@ TEST(DenseQpCases, WarmReuseGivesIdenticalResults) {
   }
 }
 
+TEST(DenseQpCases, AvxAndSse2RotationsGiveTheSameBits) {
+  // One to eight configurations, blocks and equalities as in the IK and denoising problems: the
+  // rotation chains' two code paths agree bit for bit.
+  for (int n : {7, 14, 21, 34, 42, 56}) {
+    for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+      testing::IkLikeSpec spec;
+      spec.blocks = testing::BlocksForSize(n);
+      const QpProblem p = testing::MakeIkLikeProblem(spec, 500 + 10 * n + seed).problem;
+      DenseQpSolver s1, s2;
+      detail::SetAvxRotations(false);
+      const QpResult a = s1.Solve(p);
+      detail::SetAvxRotations(true);
+      const QpResult b = s2.Solve(p);
+      ASSERT_EQ(a.status, QpStatus::kOptimal) << "n " << n << " seed " << seed;
+      EXPECT_EQ(a.x, b.x) << "n " << n << " seed " << seed;  // bitwise
+      EXPECT_EQ(a.y_eq, b.y_eq);
+      EXPECT_EQ(a.z_in, b.z_in);
+      EXPECT_EQ(a.active_set, b.active_set);
+      EXPECT_EQ(a.iterations, b.iterations);
+    }
+  }
+}
+
 TEST(DenseQpCases, StatusNames) {
   EXPECT_STREQ(ToString(QpStatus::kOptimal), "optimal");
   EXPECT_STREQ(ToString(QpStatus::kInfeasible), "infeasible");

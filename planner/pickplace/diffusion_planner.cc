@@ -327,12 +327,11 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
     // the target reaches deep into the pads before the others, and within each those whose pads
     // meet an outline square enough to the closing axis (GRS order within each rank).
     const double approach_back_m = diffik::PickPlaceSpec{}.approach_back_m;  // the specs above keep it
-    parallel::ParallelFor(static_cast<int>(survivors.size()), threads, [&](int i) {  // each survivor on its own
-      Survivor& v = survivors[i];
+    for (Survivor& v : survivors) {
       v.candidate.hand_region = CheckHandRegion(v.candidate.X_WH_pick, o.gripper, approach_back_m,
                                                 perception.target_cloud_W_m, o.hand_region);
       if (!o.ablations.pad_overlap_order) v.candidate.hand_region.deep = false;
-    });
+    }
     if (o.ablations.hand_region_order)
       std::stable_sort(survivors.begin(), survivors.end(), [](const Survivor& a, const Survivor& b) {
         return a.candidate.hand_region.Rank() > b.candidate.hand_region.Rank();

@@ -66,13 +66,29 @@ diffik::PickPlaceConfigurations SolveConfigurations(PickCell& p) {
   return configs;
 }
 
+// Motion options with the cell's target shape.
+PickPlaceMotionOptions TargetOptions(const PickCell& p) {
+  PickPlaceMotionOptions options;
+  options.target_shape = p.target_shape;
+  return options;
+}
+
+// Whether the cell's collision model sees the target within 5 cm of the arm at the grasp (its
+// ignores for the gripper are not set).
+bool TargetSeenAtGrasp(const PickCell& p, const diffik::PickPlaceConfigurations& configs) {
+  kinematics::ArmKinematics::Frames frames;
+  p.cell.kin->ComputeFrames(configs.q_rad[0], &frames);
+  bool seen = false;
+  for (const auto& pair : p.cell.collision->ClosePairs(frames, 0.05)) seen |= pair.shape == p.target_shape;
+  return seen;
+}
+
 TEST(PickPlaceMotion, ExecutesInTheTwinAndPlacesTheCylinderUprightOnTheRack) {
   PickCell p = MakePickCell();
   const auto configs = SolveConfigurations(p);
   ASSERT_TRUE(configs.ok) << configs.message;
 
-  PickPlaceMotionOptions options;
-  options.target_shape = p.target_shape;
+  const PickPlaceMotionOptions options = TargetOptions(p);
   const PickPlaceMotion motion = BuildPickPlaceMotion(*p.cell.kin, *p.cell.collision, configs, ReadyQ(), ReadyQ(), options);
   ASSERT_TRUE(motion.ok) << motion.failed_stage << ": " << motion.message;
   EXPECT_TRUE(motion.failed_stage.empty());
@@ -101,11 +117,7 @@ TEST(PickPlaceMotion, ExecutesInTheTwinAndPlacesTheCylinderUprightOnTheRack) {
   }
 
   // The target's ignores are restored: the gripper at the grasp is close to it again.
-  kinematics::ArmKinematics::Frames frames;
-  p.cell.kin->ComputeFrames(configs.q_rad[0], &frames);
-  bool target_seen = false;
-  for (const auto& pair : p.cell.collision->ClosePairs(frames, 0.05)) target_seen |= pair.shape == p.target_shape;
-  EXPECT_TRUE(target_seen);
+  EXPECT_TRUE(TargetSeenAtGrasp(p, configs));
 
   // Execute with physics and judge.
   auto d = twin::MakeData(*p.cell.model);
@@ -128,8 +140,7 @@ TEST(PickPlaceMotion, FailureNamesTheStage) {
   PickCell p = MakePickCell();
   const auto configs = SolveConfigurations(p);
   ASSERT_TRUE(configs.ok) << configs.message;
-  PickPlaceMotionOptions options;
-  options.target_shape = p.target_shape;
+  const PickPlaceMotionOptions options = TargetOptions(p);
   Vector7d bad_start = ReadyQ();
   bad_start[3] = 0.0;  // beyond joint 4's range
   const PickPlaceMotion m1 = BuildPickPlaceMotion(*p.cell.kin, *p.cell.collision, configs, bad_start, ReadyQ(), options);
@@ -158,8 +169,7 @@ TEST(PickPlaceMotion, TwoThreadsGiveTheSerialMotionAndFailures) {
   PickCell p = MakePickCell();
   const auto configs = SolveConfigurations(p);
   ASSERT_TRUE(configs.ok) << configs.message;
-  PickPlaceMotionOptions serial;
-  serial.target_shape = p.target_shape;
+  const PickPlaceMotionOptions serial = TargetOptions(p);
   PickPlaceMotionOptions two = serial;
   two.threads = 2;
   const auto build = [&](const diffik::PickPlaceConfigurations& c, const Vector7d& q_start, const PickPlaceMotionOptions& o) {
@@ -174,11 +184,7 @@ TEST(PickPlaceMotion, TwoThreadsGiveTheSerialMotionAndFailures) {
     EXPECT_EQ(a.trajectory[k].gripper, b.trajectory[k].gripper) << "knot " << k;
   }
   // The caller's model keeps the target (the pick side ignored it on its own copy).
-  kinematics::ArmKinematics::Frames frames;
-  p.cell.kin->ComputeFrames(configs.q_rad[0], &frames);
-  bool target_seen = false;
-  for (const auto& pair : p.cell.collision->ClosePairs(frames, 0.05)) target_seen |= pair.shape == p.target_shape;
-  EXPECT_TRUE(target_seen);
+  EXPECT_TRUE(TargetSeenAtGrasp(p, configs));
   // A bad start fails on the place side's first stage; a grasp in the table fails the pick side's
   // first stage while the roadmap from the (bad) start runs beside it: pick_approach is reported.
   Vector7d bad_start = ReadyQ();

@@ -165,32 +165,11 @@ inline double Dot(const double* a, const double* b, int len) {
 }
 
 #if defined(__x86_64__)
-// The three rotation chains below for rows [lo, lo + 8 k), eight rows at a time in two 4-double
-// AVX registers: the same multiplies, adds and subtracts per element as the two-lane code (no
-// fused multiply-add), so the same bits, twice the rows per dependent step. Return the first row
-// left to the two-lane code.
-__attribute__((target("avx2"))) int DescendingChainAvx(double* M, int ld, int lo, int hi, int first, int last,
-                                                        const double* c, const double* s) {
-  int i = lo;
-  for (; i + 8 <= hi; i += 8) {
-    const double* top = M + static_cast<std::ptrdiff_t>(last) * ld + i;
-    __m256d b0 = _mm256_loadu_pd(top), b1 = _mm256_loadu_pd(top + 4);
-    for (int j = last; j > first; --j) {
-      double* ca = M + static_cast<std::ptrdiff_t>(j - 1) * ld + i;
-      const __m256d cj = _mm256_set1_pd(c[j]), sj = _mm256_set1_pd(s[j]);
-      const __m256d a0 = _mm256_loadu_pd(ca), a1 = _mm256_loadu_pd(ca + 4);
-      _mm256_storeu_pd(ca + ld, _mm256_sub_pd(_mm256_mul_pd(cj, b0), _mm256_mul_pd(sj, a0)));
-      _mm256_storeu_pd(ca + ld + 4, _mm256_sub_pd(_mm256_mul_pd(cj, b1), _mm256_mul_pd(sj, a1)));
-      b0 = _mm256_add_pd(_mm256_mul_pd(cj, a0), _mm256_mul_pd(sj, b0));
-      b1 = _mm256_add_pd(_mm256_mul_pd(cj, a1), _mm256_mul_pd(sj, b1));
-    }
-    double* out = M + static_cast<std::ptrdiff_t>(first) * ld + i;
-    _mm256_storeu_pd(out, b0);
-    _mm256_storeu_pd(out + 4, b1);
-  }
-  return i;
-}
-
+// The ascending and the sparse rotation chain below (the sparse one also for contiguous columns:
+// the same operations as the descending chain) for rows [lo, lo + 8 k), eight rows at a time in two
+// 4-double AVX registers: the same multiplies, adds and subtracts per element as the two-lane code
+// (no fused multiply-add), so the same bits, twice the rows per dependent step. Return the first
+// row left to the two-lane code.
 __attribute__((target("avx2"))) int AscendingChainAvx(double* M, int ld, int lo, int hi, int first, int last,
                                                        const double* c, const double* s) {
   int i = lo;
@@ -252,9 +231,6 @@ bool HasAvx2() {
 void ApplyDescendingChain(double* M, int ld, int lo, int hi, int first, int last, const double* c,
                           const double* s) {
   int i = lo;
-#if defined(__x86_64__)
-  if (HasAvx2()) i = DescendingChainAvx(M, ld, lo, hi, first, last, c, s);
-#endif
   for (; i + 4 <= hi; i += 4) {
     const double* top = M + static_cast<std::ptrdiff_t>(last) * ld + i;
     V2 b0 = Load2(top), b1 = Load2(top + 2);
@@ -324,9 +300,6 @@ void ApplyAscendingChain(double* M, int ld, int lo, int hi, int first, int last,
 void ApplySparseChain(double* M, int ld, int lo, int hi, const int* idx, int m, const double* c,
                       const double* s) {
   int i = lo;
-#if defined(__x86_64__)
-  if (HasAvx2()) i = SparseChainAvx(M, ld, lo, hi, idx, m, c, s);
-#endif
   for (; i + 4 <= hi; i += 4) {
     const double* top = M + static_cast<std::ptrdiff_t>(idx[m - 1]) * ld + i;
     V2 b0 = Load2(top), b1 = Load2(top + 2);
@@ -575,13 +548,18 @@ void GoldfarbIdnani::Compress() {
       hi = std::max(hi, w.j_hi[ja]);
     }
     w.d[idx[0]] = b;
+    // Rows eight at a time in AVX registers where the CPU has them, the rest two at a time.
+    int row = lo;
+#if defined(__x86_64__)
+    if (HasAvx2()) row = SparseChainAvx(w.J.data(), n_, lo, hi, idx, m, w.rot_c.data(), w.rot_s.data());
+#endif
     if (idx[m - 1] - idx[0] == m - 1) {
       // Contiguous columns: the cheaper addressing of the plain chain (rotation t sits at
       // index idx[0] + t there).
-      ApplyDescendingChain(w.J.data(), n_, lo, hi, idx[0], idx[m - 1], w.rot_c.data() - idx[0],
+      ApplyDescendingChain(w.J.data(), n_, row, hi, idx[0], idx[m - 1], w.rot_c.data() - idx[0],
                            w.rot_s.data() - idx[0]);
     } else {
-      ApplySparseChain(w.J.data(), n_, lo, hi, idx, m, w.rot_c.data(), w.rot_s.data());
+      ApplySparseChain(w.J.data(), n_, row, hi, idx, m, w.rot_c.data(), w.rot_s.data());
     }
     for (int t = 0; t < m; ++t) {
       w.j_lo[idx[t]] = lo;

@@ -32,7 +32,7 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--max-objects", config->max_objects, "most objects per scene, in [--min-objects, 5]")->capture_default_str();
   cmd->add_option("--shard", *shard, "i/N: this run does the scenes k with k % N == i")->capture_default_str();
   cmd->add_option("--threads", config->threads,
-                  "perception planners' threads (diffusion: the candidates; both: the perception stage), 0 = all "
+                  "perception planners' threads (diffusion: the candidates; both: the perception stage and the motion's two sides), 0 = all "
                   "cores (results do not depend on it; give 1 to each of several shards run side by side)")
       ->capture_default_str();
   cmd->add_option("--out", config->out_dir,

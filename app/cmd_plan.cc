@@ -48,7 +48,7 @@ void RegisterPlanCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--pose-error", flags->pose_error, "perception planners: none, default or MM,YAW_DEG,TILT_DEG")
       ->capture_default_str();
   cmd->add_option("--threads", flags->threads,
-                  "perception planners: threads (diffusion: the candidates; both: the perception stage), 0 = all cores (the "
+                  "perception planners: threads (diffusion: the candidates; both: the perception stage and the motion's two sides), 0 = all cores (the "
                   "plan is the same for any count)")
       ->capture_default_str();
   cmd->add_option("--denoising-steps", flags->denoising_steps,

@@ -197,15 +197,14 @@ void TorchGraspNetworks::DecodeHeadsAt(DetectorVolumes* volumes, const std::vect
                                "must hold 7 x (side/2)^3 values (from DetectHeadLogits)");
   const int64_t n = static_cast<int64_t>(side) * side * side;
   if (static_cast<int64_t>(volumes->validness.size()) != n) ResizeHeadFields(n, volumes);
+  // The voxels as the critic (and the planner's ScoresAt) find them.
+  const CriticGrids cube{nullptr, nullptr, volumes->origin_W_m, volumes->voxel_m, side};
   for (const Eigen::Vector3d& p : p_W) {
-    // The voxel as the planner's ScoresAt and the critic's VoxelIndexAt find it.
-    const Eigen::Vector3d u = (p - volumes->origin_W_m) / volumes->voxel_m;
-    const int i = static_cast<int>(std::floor(u.x())), j = static_cast<int>(std::floor(u.y())),
-              k = static_cast<int>(std::floor(u.z()));
-    if (i < 0 || j < 0 || k < 0 || i >= side || j >= side || k >= side) continue;
+    const int voxel = VoxelIndexAt(cube, p);
+    if (voxel < 0) continue;
     float logit[kHeadChannels];
-    UpsampledLogitsAt(volumes->head_logits20.data(), s20, i, j, k, logit);
-    DecodeVoxel(logit, (static_cast<int64_t>(i) * side + j) * side + k, volumes);
+    UpsampledLogitsAt(volumes->head_logits20.data(), s20, voxel / (side * side), (voxel / side) % side, voxel % side, logit);
+    DecodeVoxel(logit, voxel, volumes);
   }
 }
 

@@ -92,28 +92,15 @@ PickPlaceMotion BuildPickPlaceMotion(const kinematics::ArmKinematics& kin, kinem
   std::array<double, kNumStages> stage_s;
   stage_s.fill(-1.0);  // not run
   const auto failed_before = [&](int stage) { return first_failed.load() < stage; };
-  // Runs `work` (true: done) as `stage` unless an earlier stage failed; records its time.
-  const auto run = [&](int stage, const std::function<bool(std::string*)>& work) {
-    if (failed_before(stage)) return false;
-    const auto t = Clock::now();
-    std::string why;
-    const bool ok = work(&why);
-    stage_s[stage] = Seconds(t);
-    if (ok) return true;
-    failure[stage] = why;
-    for (int seen = first_failed.load(); stage < seen && !first_failed.compare_exchange_weak(seen, stage);) {
-    }
-    return false;
-  };
 
   CartesianResult approach, lift, place, retreat;
   PrmResult to_pick, transfer, to_end;
   Eigen::Isometry3d X_W_lift = Eigen::Isometry3d::Identity();
   std::unique_ptr<JointPathPlanner> start_planner;  // from_start's roadmap, reused by to_end
 
-  // The stages before to_end, each on the collision model it is given.
+  // Every stage's work on the collision model it is given (true: done; *why: the failure).
   using StageWork = std::function<bool(kinematics::CollisionModel&, std::string*)>;
-  std::array<StageWork, kToEnd> work;
+  std::array<StageWork, kNumStages> work;
   // pick_approach: entry -> approach -> grasp, straight, gripper open, target ignored by links 6-7.
   work[kPickApproach] = [&](kinematics::CollisionModel& model, std::string* why) {
     TargetIgnore ignore(model, options.target_shape);
@@ -167,10 +154,29 @@ PickPlaceMotion BuildPickPlaceMotion(const kinematics::ArmKinematics& kin, kinem
     *why = retreat.message;
     return retreat.ok;
   };
+  // to_end: joint-space path to the end configuration (the from_start roadmap reused).
+  work[kToEnd] = [&](kinematics::CollisionModel&, std::string* why) {
+    to_end = start_planner->Plan(retreat.q_path.back(), q_end);
+    *why = to_end.message;
+    return to_end.ok;
+  };
+  // Runs `stage` on `model` unless an earlier stage failed; records its time and its failure.
+  const auto run = [&](int stage, kinematics::CollisionModel& model) {
+    if (failed_before(stage)) return false;
+    const auto t = Clock::now();
+    std::string why;
+    const bool ok = work[stage](model, &why);
+    stage_s[stage] = Seconds(t);
+    if (ok) return true;
+    failure[stage] = why;
+    for (int seen = first_failed.load(); stage < seen && !first_failed.compare_exchange_weak(seen, stage);) {
+    }
+    return false;
+  };
   // Stages in turn on `model` until one fails.
   const auto run_all = [&](std::initializer_list<int> stages, kinematics::CollisionModel& model) {
     for (const int stage : stages)
-      if (!run(stage, [&](std::string* why) { return work[stage](model, why); })) return;
+      if (!run(stage, model)) return;
   };
   // Two threads: the pick side (approach, lift, transfer) on a copy of the model with its own
   // ignore marks, beside the start and place side (from_start, place approach, retreat) on the
@@ -184,17 +190,11 @@ PickPlaceMotion BuildPickPlaceMotion(const kinematics::ArmKinematics& kin, kinem
   } else {
     run_all({kPickApproach, kLift, kFromStart, kTransfer, kPlaceApproach, kRetreat}, collision);
   }
-  // to_end: joint-space path to the end configuration (the from_start roadmap reused).
-  run(kToEnd, [&](std::string* why) {
-    to_end = start_planner->Plan(retreat.q_path.back(), q_end);
-    *why = to_end.message;
-    return to_end.ok;
-  });
+  run(kToEnd, collision);
   for (int s = 0; s < kNumStages; ++s)
     if (stage_s[s] >= 0.0) motion.timings_s[kStageNames[s]] = stage_s[s];
   motion.timings_s["total"] = Seconds(t_total);
-  if (first_failed.load() < kNumStages) {
-    const int s = first_failed.load();
+  if (const int s = first_failed.load(); s < kNumStages) {
     motion.ok = false;
     motion.failed_stage = kStageNames[s];
     motion.message = motion.failed_stage + ": " + failure[s];

@@ -66,18 +66,37 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
   InitialConfigurationOptions init_options;
   init_options.diffik = o.diffik;
   init_options.threads = threads;
+  std::mt19937_64 rng(o.seed);
   // Detector: the encoder now (the scene embedding, all the reverse process needs), on this
   // thread (LibTorch's state is warm here), while a worker finds the seeds of the initial
   // configurations (two IKs, no network: above the target's top, the highest cloud point, and
-  // above the place). The decoder and FF heads (validness, GRS: only the selection reads them)
-  // run on this thread beside the first bin's candidates (below), up to the heads' logits on the
-  // 20^3 cells: each bin's selection decodes the few voxels it reads from them.
+  // above the place) and then the first bin's initial configurations (their step-K poses need
+  // only the cube's centre; the generator's first draws, as if after the encoder). The decoder
+  // and FF heads (validness, GRS: only the selection reads them) run on this thread beside the
+  // first bin's candidates (below), up to the heads' logits on the 20^3 cells: each bin's
+  // selection decodes the few voxels it reads from them.
   learning::DetectorVolumes detected;
   bool heads_pending = request.volumes == nullptr;
   const bool decode_at_candidates = heads_pending;
   Eigen::Vector3d p_top = perception.p_target_W_m;
   for (const Eigen::Vector3d& p : perception.target_cloud_W_m) p_top.z() = std::max(p_top.z(), p.z());
+  learning::DetectorVolumes cube;  // the encoder's cube without its outputs (SampleInitialPoses' input)
+  if (request.volumes != nullptr) {
+    cube.side = request.volumes->side, cube.origin_W_m = request.volumes->origin_W_m, cube.voxel_m = request.volumes->voxel_m;
+  } else {
+    cube.side = perception.scene.side, cube.origin_W_m = perception.scene.origin_W_m, cube.voxel_m = perception.scene.voxel_m;
+  }
+  // One bin's initial configurations from the step-K poses (the generator's draws in order).
+  const auto initial_configurations = [&](const InitialSeeds& s, int init_threads) {
+    InitialConfigurationOptions bin_options = init_options;
+    bin_options.threads = init_threads;
+    const std::vector<Eigen::Isometry3d> X_init =
+        request.networks ? request.networks->SampleInitialPoses(cube, o.batch, rng)
+                         : HeuristicInitialPoses(cube.Centre_W(), 0.08, o.batch, 0.5, rng);
+    return MakeInitialConfigurations(*world.kin, *world.collision, s, X_init, p_top, bin_options, rng);
+  };
   InitialSeeds seeds;
+  InitialConfigurations first_init;
   double encoder_s = 0.0, seeds_s = 0.0;  // each thread's own time (the timings map is not shared)
   const auto encoder = [&] {
     const auto t_encoder = Clock::now();
@@ -88,6 +107,7 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
     const auto t_seeds = Clock::now();
     seeds = MakeInitialSeeds(*world.kin, *world.collision, p_top, world.place_target_W_m, world.q_ready_rad,
                              init_options);
+    first_init = initial_configurations(seeds, heads_pending ? 1 : threads);
     seeds_s = Since(t_seeds);
   });
   result.timings_s["detect"] = encoder_s;
@@ -95,7 +115,6 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
   const learning::DetectorVolumes* volumes = heads_pending ? &detected : request.volumes;
   double heads_s = 0.0;  // the heads' own time (beside the first bin's candidates)
 
-  std::mt19937_64 rng(o.seed);
   std::vector<int> bins;
   if (o.ablations.bin_conditioning)
     for (int b = grasp::kNumGrsBins - 1; b >= 0; --b) bins.push_back(b);
@@ -222,13 +241,9 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
                           request.networks->info().pose_critic;
   for (const int bin : bins) {
     BinOutcome outcome;
-    // Initial configurations from the step-K poses.
+    // Initial configurations from the step-K poses (the first bin's found beside the encoder).
     t0 = Clock::now();
-    const std::vector<Eigen::Isometry3d> X_init =
-        request.networks ? request.networks->SampleInitialPoses(*volumes, o.batch, rng)
-                         : HeuristicInitialPoses(volumes->Centre_W(), 0.08, o.batch, 0.5, rng);
-    const InitialConfigurations init =
-        MakeInitialConfigurations(*world.kin, *world.collision, seeds, X_init, p_top, init_options, rng);
+    const InitialConfigurations init = all_bins.empty() ? std::move(first_init) : initial_configurations(seeds, threads);
     auto bin_problems = std::make_unique<BinProblems>();
     bin_problems->bin = bin;
     std::vector<DenoisingProblem>& problems = bin_problems->problems;

@@ -884,10 +884,11 @@ QpResult GoldfarbIdnani::InequalityPhase() {
 
 namespace {
 
-// The problem and options checked before any solve: false with *res filled when they are invalid.
-bool ValidInputs(const QpProblem& problem, const QpOptions& options, QpResult* res) {
+// The problem and options checked before any solve (all of the problem, or with fixed_parts_known
+// all but the entries of H and A_eq): false with *res filled when they are invalid.
+bool ValidInputs(const QpProblem& problem, const QpOptions& options, bool fixed_parts_known, QpResult* res) {
   std::string why;
-  if (!problem.IsValid(&why)) {
+  if (!(fixed_parts_known ? problem.IsValidBesideFixedParts(&why) : problem.IsValid(&why))) {
     res->status = QpStatus::kInvalidProblem;
     res->message = why;
     return false;
@@ -904,7 +905,7 @@ bool ValidInputs(const QpProblem& problem, const QpOptions& options, QpResult* r
 
 QpResult DenseQpSolver::Solve(const QpProblem& problem, const QpOptions& options) {
   QpResult invalid;
-  if (!ValidInputs(problem, options, &invalid)) return invalid;
+  if (!ValidInputs(problem, options, false, &invalid)) return invalid;
   if (!workspace_) workspace_ = std::make_shared<Workspace>();
   detail::GiWorkspace& ws = workspace_->data;
   const int n = problem.num_variables();
@@ -919,8 +920,9 @@ QpResult DenseQpSolver::Resolve(const QpProblem& problem, const QpOptions& optio
   if (!workspace_ || m_eq == 0 || !workspace_->data.equalities_ready || workspace_->data.n != n ||
       workspace_->data.m_eq != m_eq)
     return Solve(problem, options);
+  // H and A_eq are the previous solve's (checked there): only the parts that may change.
   QpResult invalid;
-  if (!ValidInputs(problem, options, &invalid)) return invalid;
+  if (!ValidInputs(problem, options, true, &invalid)) return invalid;
   detail::GiWorkspace& ws = workspace_->data;
   if (ws.m_in != m_in) ws.ResizeInequalities(m_in);
   return GoldfarbIdnani(problem, options, ws).Rerun();

@@ -31,6 +31,9 @@ struct QpProblem {
   int num_variables() const { return static_cast<int>(g.size()); }
   // Shapes consistent, finite, lb <= ub, blocks summing to n; message says what is wrong.
   bool IsValid(std::string* why) const;
+  // IsValid without reading the entries of H and A_eq (their shapes are checked): what
+  // DenseQpSolver::Resolve checks, its caller promising them the previous (checked) solve's.
+  bool IsValidBesideFixedParts(std::string* why) const;
 };
 
 enum class QpStatus {

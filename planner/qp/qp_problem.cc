@@ -1,6 +1,7 @@
 // QpProblem validation and status names.
 #include <cmath>
 #include <sstream>
+#include <vector>
 
 #include "planner/qp/dense_qp.h"
 
@@ -25,8 +26,9 @@ bool Fail(std::string* why, const std::string& text) {
 }
 
 // A constraint block (rows x n matrix with its right-hand side) has consistent shapes and is finite.
+// With check_entries false only the shapes and the right-hand side are checked.
 bool CheckRows(const Eigen::MatrixXd& M, const Eigen::VectorXd& rhs, int n, const char* m_name,
-               const char* rhs_name, std::string* why) {
+               const char* rhs_name, bool check_entries, std::string* why) {
   if (M.rows() != rhs.size()) {
     std::ostringstream os;
     os << m_name << " has " << M.rows() << " rows but " << rhs_name << " has " << rhs.size() << " entries";
@@ -37,28 +39,62 @@ bool CheckRows(const Eigen::MatrixXd& M, const Eigen::VectorXd& rhs, int n, cons
     os << m_name << " has " << M.cols() << " columns, expected n = " << n;
     return Fail(why, os.str());
   }
-  if (!AllFinite(M.data(), M.size())) return Fail(why, std::string(m_name) + " has a non-finite entry");
+  if (check_entries && !AllFinite(M.data(), M.size())) return Fail(why, std::string(m_name) + " has a non-finite entry");
   if (!AllFinite(rhs.data(), rhs.size())) return Fail(why, std::string(rhs_name) + " has a non-finite entry");
   return true;
 }
 
-}  // namespace
+// H's entries: finite, zero outside the declared blocks, symmetric within each block (the whole
+// matrix when no blocks are declared). The shapes and blocks are checked before.
+bool HessianEntriesValid(const QpProblem& q, std::string* why) {
+  const int n = q.num_variables();
+  if (!AllFinite(q.H.data(), q.H.size())) return Fail(why, "H has a non-finite entry");
+  const std::vector<int> blocks = q.hessian_blocks.empty() ? std::vector<int>{n} : q.hessian_blocks;
+  int start = 0;
+  for (int b : blocks) {
+    for (int j = start; j < start + b; ++j) {
+      for (int i = start + b; i < n; ++i) {
+        if (q.H(i, j) != 0.0 || q.H(j, i) != 0.0) {
+          std::ostringstream os;
+          os << "H(" << i << "," << j << ") = " << q.H(i, j) << " lies outside the declared hessian_blocks";
+          return Fail(why, os.str());
+        }
+      }
+    }
+    start += b;
+  }
+  const double h_max = q.H.diagonal().cwiseAbs().maxCoeff();
+  start = 0;
+  for (int b : blocks) {
+    for (int j = start; j < start + b; ++j) {
+      for (int i = j + 1; i < start + b; ++i) {
+        if (std::abs(q.H(i, j) - q.H(j, i)) > 1e-9 * h_max) {
+          std::ostringstream os;
+          os << "H is not symmetric: H(" << i << "," << j << ") = " << q.H(i, j) << " but H(" << j << "," << i
+             << ") = " << q.H(j, i);
+          return Fail(why, os.str());
+        }
+      }
+    }
+    start += b;
+  }
+  return true;
+}
 
-bool QpProblem::IsValid(std::string* why) const {
-  const int n = num_variables();
+// IsValid; with check_fixed false the entries of H and A_eq are not read (their shapes are).
+bool CheckProblem(const QpProblem& q, bool check_fixed, std::string* why) {
+  const int n = q.num_variables();
   if (n < 1) return Fail(why, "g is empty: the problem has no variables");
-  // Hessian: shape, finite, symmetric.
-  if (H.rows() != n || H.cols() != n) {
+  // Hessian: shape, declared blocks (positive sizes summing to n), entries.
+  if (q.H.rows() != n || q.H.cols() != n) {
     std::ostringstream os;
-    os << "H is " << H.rows() << " x " << H.cols() << ", expected " << n << " x " << n;
+    os << "H is " << q.H.rows() << " x " << q.H.cols() << ", expected " << n << " x " << n;
     return Fail(why, os.str());
   }
-  if (!AllFinite(H.data(), H.size())) return Fail(why, "H has a non-finite entry");
-  if (!AllFinite(g.data(), g.size())) return Fail(why, "g has a non-finite entry");
-  // Declared blocks: positive sizes summing to n, and H zero outside them.
-  if (!hessian_blocks.empty()) {
+  if (!AllFinite(q.g.data(), q.g.size())) return Fail(why, "g has a non-finite entry");
+  if (!q.hessian_blocks.empty()) {
     int sum = 0;
-    for (int b : hessian_blocks) {
+    for (int b : q.hessian_blocks) {
       if (b <= 0) return Fail(why, "hessian_blocks has a non-positive block size");
       sum += b;
     }
@@ -67,83 +103,53 @@ bool QpProblem::IsValid(std::string* why) const {
       os << "hessian_blocks sum to " << sum << ", expected n = " << n;
       return Fail(why, os.str());
     }
-    int start = 0;
-    for (int b : hessian_blocks) {
-      for (int j = start; j < start + b; ++j) {
-        for (int i = start + b; i < n; ++i) {
-          if (H(i, j) != 0.0 || H(j, i) != 0.0) {
-            std::ostringstream os;
-            os << "H(" << i << "," << j << ") = " << H(i, j) << " lies outside the declared hessian_blocks";
-            return Fail(why, os.str());
-          }
-        }
-      }
-      start += b;
-    }
   }
-  // Symmetry within each block (the whole matrix when no blocks are declared).
-  const double h_max = H.diagonal().cwiseAbs().maxCoeff();
-  auto symmetric_block = [&](int s0, int len) {
-    for (int j = s0; j < s0 + len; ++j) {
-      for (int i = j + 1; i < s0 + len; ++i) {
-        if (std::abs(H(i, j) - H(j, i)) > 1e-9 * h_max) {
-          std::ostringstream os;
-          os << "H is not symmetric: H(" << i << "," << j << ") = " << H(i, j) << " but H(" << j << ","
-             << i << ") = " << H(j, i);
-          return Fail(why, os.str());
-        }
-      }
-    }
-    return true;
-  };
-  if (hessian_blocks.empty()) {
-    if (!symmetric_block(0, n)) return false;
-  } else {
-    int block_start = 0;
-    for (int b : hessian_blocks) {
-      if (!symmetric_block(block_start, b)) return false;
-      block_start += b;
-    }
-  }
+  if (check_fixed && !HessianEntriesValid(q, why)) return false;
   // Linear constraints.
-  if (!CheckRows(A_eq, b_eq, n, "A_eq", "b_eq", why)) return false;
-  if (!CheckRows(C, d, n, "C", "d", why)) return false;
+  if (!CheckRows(q.A_eq, q.b_eq, n, "A_eq", "b_eq", check_fixed, why)) return false;
+  if (!CheckRows(q.C, q.d, n, "C", "d", true, why)) return false;
   // Bounds: empty or n entries, lb < +inf, ub > -inf, no NaN, lb <= ub.
-  if (lb.size() != 0 && lb.size() != n) {
+  if (q.lb.size() != 0 && q.lb.size() != n) {
     std::ostringstream os;
-    os << "lb has " << lb.size() << " entries, expected 0 or n = " << n;
+    os << "lb has " << q.lb.size() << " entries, expected 0 or n = " << n;
     return Fail(why, os.str());
   }
-  if (ub.size() != 0 && ub.size() != n) {
+  if (q.ub.size() != 0 && q.ub.size() != n) {
     std::ostringstream os;
-    os << "ub has " << ub.size() << " entries, expected 0 or n = " << n;
+    os << "ub has " << q.ub.size() << " entries, expected 0 or n = " << n;
     return Fail(why, os.str());
   }
-  for (int i = 0; i < lb.size(); ++i) {
-    if (std::isnan(lb[i]) || lb[i] == kInf) {
+  for (int i = 0; i < q.lb.size(); ++i) {
+    if (std::isnan(q.lb[i]) || q.lb[i] == kInf) {
       std::ostringstream os;
-      os << "lb[" << i << "] = " << lb[i] << " (allowed: finite or -inf)";
+      os << "lb[" << i << "] = " << q.lb[i] << " (allowed: finite or -inf)";
       return Fail(why, os.str());
     }
   }
-  for (int i = 0; i < ub.size(); ++i) {
-    if (std::isnan(ub[i]) || ub[i] == -kInf) {
+  for (int i = 0; i < q.ub.size(); ++i) {
+    if (std::isnan(q.ub[i]) || q.ub[i] == -kInf) {
       std::ostringstream os;
-      os << "ub[" << i << "] = " << ub[i] << " (allowed: finite or +inf)";
+      os << "ub[" << i << "] = " << q.ub[i] << " (allowed: finite or +inf)";
       return Fail(why, os.str());
     }
   }
-  if (lb.size() == n && ub.size() == n) {
+  if (q.lb.size() == n && q.ub.size() == n) {
     for (int i = 0; i < n; ++i) {
-      if (lb[i] > ub[i]) {
+      if (q.lb[i] > q.ub[i]) {
         std::ostringstream os;
-        os << "lb[" << i << "] = " << lb[i] << " > ub[" << i << "] = " << ub[i];
+        os << "lb[" << i << "] = " << q.lb[i] << " > ub[" << i << "] = " << q.ub[i];
         return Fail(why, os.str());
       }
     }
   }
   return true;
 }
+
+}  // namespace
+
+bool QpProblem::IsValid(std::string* why) const { return CheckProblem(*this, true, why); }
+
+bool QpProblem::IsValidBesideFixedParts(std::string* why) const { return CheckProblem(*this, false, why); }
 
 const char* ToString(QpStatus status) {
   switch (status) {

@@ -1,5 +1,10 @@
 // DenseQpSolver::Resolve: a solve of the previous problem's H and A_eq with other right-hand sides
 // or collision rows starts from the equalities' factorisation and reaches a fresh solve's optimum.
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include "planner/qp/dense_qp.h"
@@ -104,6 +109,41 @@ TEST(DenseQpResolve, WithNothingToStartFromItIsSolve) {
   const QpResult r = solver.Resolve(broken);
   EXPECT_EQ(r.status, QpStatus::kInvalidProblem);
   EXPECT_NE(r.message.find("b_eq"), std::string::npos) << r.message;
+}
+
+TEST(DenseQpResolve, ChecksThePartsThatMayChangeAndTrustsHAndAeqEntries) {
+  const QpProblem a = Problem(56, 3, 1.0);
+  ASSERT_GT(a.C.rows(), 0);
+  // A non-finite g, b_eq, C, d, lb or ub: Resolve reports it, naming the part.
+  const std::vector<std::pair<std::string, std::function<void(QpProblem&)>>> breaks = {
+      {"g", [](QpProblem& p) { p.g[3] = std::nan(""); }},
+      {"b_eq", [](QpProblem& p) { p.b_eq[1] = std::nan(""); }},
+      {"C", [](QpProblem& p) { p.C(0, 2) = std::nan(""); }},
+      {"d", [](QpProblem& p) { p.d[0] = std::nan(""); }},
+      {"lb", [](QpProblem& p) { p.lb[4] = std::nan(""); }},
+      {"ub", [](QpProblem& p) { p.ub[5] = std::nan(""); }},
+  };
+  for (const auto& [part, do_break] : breaks) {
+    DenseQpSolver solver;
+    ASSERT_EQ(solver.Solve(a).status, QpStatus::kOptimal);
+    QpProblem broken = a;
+    do_break(broken);
+    const QpResult r = solver.Resolve(broken);
+    EXPECT_EQ(r.status, QpStatus::kInvalidProblem) << part;
+    EXPECT_NE(r.message.find(part), std::string::npos) << part << ": " << r.message;
+  }
+  // The entries of H and A_eq are the caller's promise (checked by the Solve before): the reduced
+  // check does not read them, the full one does; their shapes are checked by both.
+  QpProblem promised = a;
+  promised.H(0, 0) = std::nan("");
+  promised.A_eq(0, 0) = std::nan("");
+  std::string why;
+  EXPECT_TRUE(promised.IsValidBesideFixedParts(&why)) << why;
+  EXPECT_FALSE(promised.IsValid(&why));
+  QpProblem wrong_shape = a;
+  wrong_shape.A_eq.conservativeResize(Eigen::NoChange, a.num_variables() - 1);
+  EXPECT_FALSE(wrong_shape.IsValidBesideFixedParts(&why));
+  EXPECT_NE(why.find("A_eq"), std::string::npos) << why;
 }
 
 TEST(DenseQpResolve, RedundantEqualitiesAreCheckedAgainstTheNewRightHandSide) {

@@ -1,7 +1,6 @@
 // QpProblem validation and status names.
 #include <cmath>
 #include <sstream>
-#include <vector>
 
 #include "planner/qp/dense_qp.h"
 
@@ -44,28 +43,42 @@ bool CheckRows(const Eigen::MatrixXd& M, const Eigen::VectorXd& rhs, int n, cons
   return true;
 }
 
+// The first i in [from, to) with col[i] != 0, or -1.
+int FirstNonzero(const double* col, int from, int to) {
+  for (int i = from; i < to; ++i)
+    if (col[i] != 0.0) return i;
+  return -1;
+}
+
 // H's entries: finite, zero outside the declared blocks, symmetric within each block (the whole
 // matrix when no blocks are declared). The shapes and blocks are checked before.
 bool HessianEntriesValid(const QpProblem& q, std::string* why) {
   const int n = q.num_variables();
   if (!AllFinite(q.H.data(), q.H.size())) return Fail(why, "H has a non-finite entry");
-  const std::vector<int> blocks = q.hessian_blocks.empty() ? std::vector<int>{n} : q.hessian_blocks;
+  // The declared blocks, or one block of n.
+  const int whole = n;
+  const int* blocks = q.hessian_blocks.empty() ? &whole : q.hessian_blocks.data();
+  const int num_blocks = q.hessian_blocks.empty() ? 1 : static_cast<int>(q.hessian_blocks.size());
+  // Zero outside the blocks: each column's entries above and below its block (contiguous).
   int start = 0;
-  for (int b : blocks) {
+  for (int k = 0; k < num_blocks; ++k) {
+    const int b = blocks[k];
     for (int j = start; j < start + b; ++j) {
-      for (int i = start + b; i < n; ++i) {
-        if (q.H(i, j) != 0.0 || q.H(j, i) != 0.0) {
-          std::ostringstream os;
-          os << "H(" << i << "," << j << ") = " << q.H(i, j) << " lies outside the declared hessian_blocks";
-          return Fail(why, os.str());
-        }
+      const double* col = q.H.col(j).data();
+      int i = FirstNonzero(col, 0, start);
+      if (i < 0) i = FirstNonzero(col, start + b, n);
+      if (i >= 0) {
+        std::ostringstream os;
+        os << "H(" << i << "," << j << ") = " << q.H(i, j) << " lies outside the declared hessian_blocks";
+        return Fail(why, os.str());
       }
     }
     start += b;
   }
   const double h_max = q.H.diagonal().cwiseAbs().maxCoeff();
   start = 0;
-  for (int b : blocks) {
+  for (int k = 0; k < num_blocks; ++k) {
+    const int b = blocks[k];
     for (int j = start; j < start + b; ++j) {
       for (int i = j + 1; i < start + b; ++i) {
         if (std::abs(q.H(i, j) - q.H(j, i)) > 1e-9 * h_max) {

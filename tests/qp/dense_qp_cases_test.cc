@@ -237,6 +237,12 @@ TEST(DenseQpCases, InvalidProblemsAreReported) {
   p.H(9, 2) = p.H(2, 9) = 0.1;
   expect_invalid(p, "H nonzero outside the blocks");
   p = good;
+  p.H(9, 2) = 0.1;  // below the first block only
+  expect_invalid(p, "H nonzero below a block");
+  p = good;
+  p.H(2, 9) = 0.1;  // above the second block only
+  expect_invalid(p, "H nonzero above a block");
+  p = good;
   p.H(1, 0) += 0.5;
   expect_invalid(p, "H not symmetric");
   p = QpProblem();

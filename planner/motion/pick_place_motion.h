@@ -83,10 +83,8 @@ struct PrmOptions {
   // cannot be used for self pairs.
   double self_margin_m = 0.002;
   // (added) Roadmap growth adds at most this many (checked) milestones per call, within
-  // roadmap_time_s; the count binds first, which keeps the roadmap reproducible. LazyPRM's query
-  // then adds (lazily checked) milestones of its own until start and goal connect: 100 up front
-  // was 2.4x faster than 1000 on the transfers that need a roadmap (docs/motion.md).
-  int roadmap_milestones = 100;
+  // roadmap_time_s; the count usually binds first, which keeps the roadmap reproducible.
+  int roadmap_milestones = 1000;
   // (added, issue 10) The object in the hand during a transfer; empty = none.
   CarriedObject carried;
   // Optional: polled while the roadmap grows and while a query searches; true stops them (the

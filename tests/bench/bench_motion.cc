@@ -62,7 +62,7 @@ void BM_MotionValidityCheck(benchmark::State& state) {
 }
 BENCHMARK(BM_MotionValidityCheck);
 
-// Growing a roadmap of validity-checked milestones (PrmOptions::roadmap_milestones, 100).
+// Growing a roadmap of 1000 validity-checked milestones (PrmOptions::roadmap_milestones).
 void BM_MotionPrmRoadmapGrowth(benchmark::State& state) {
   const auto& c = WallCell();
   double vertices = 0;
@@ -87,7 +87,7 @@ void BM_MotionPrmQueryReusedRoadmap(benchmark::State& state) {
 }
 BENCHMARK(BM_MotionPrmQueryReusedRoadmap)->Unit(benchmark::kMillisecond);
 
-// PlanJointPath from scratch: roadmap (100 milestones) + query + simplification + re-check.
+// PlanJointPath from scratch: roadmap (1000 milestones) + query + simplification + re-check.
 void BM_MotionPrmFresh(benchmark::State& state) {
   const auto& c = WallCell();
   int failures = 0;

@@ -268,6 +268,10 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
     std::vector<std::uint64_t> noise_seed(problems.size());
     for (std::uint64_t& s : noise_seed) s = rng();
     std::vector<double> network_s(problems.size(), 0.0);
+    // Each candidate's hand-region check of its final pick pose, on its own thread (the selection
+    // reads the survivors'); the approach distance is the specs' (PickPlaceSpec's default).
+    std::vector<HandRegionCheck> hand_checks(problems.size());
+    const double approach_back_m = diffik::PickPlaceSpec{}.approach_back_m;
     std::mutex twist_field_mutex;  // the test hook need not be thread-safe
     const std::unique_ptr<learning::PoseDenoiser> denoiser =
         request.twist_field ? nullptr : request.networks->MakeDenoiser(*volumes, bin);
@@ -296,6 +300,8 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
         // motion as those would allow (docs/diffusion.md, "Fewer reverse steps").
         problems[i].StepTwist(V, static_cast<double>(k - k_next));
       }
+      hand_checks[i] = CheckHandRegion(problems[i].HandPose(0), o.gripper, approach_back_m,
+                                       perception.target_cloud_W_m, o.hand_region);
     });
     if (heads_pending) result.timings_s["detect_heads"] = heads_s;
     heads_pending = false;
@@ -337,14 +343,13 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
     if (o.ablations.grs_sorting)
       std::stable_sort(survivors.begin(), survivors.end(),
                        [](const Survivor& a, const Survivor& b) { return a.candidate.grs_N > b.candidate.grs_N; });
-    // The hand-region check on the observed target cloud: survivors whose open hand has the
-    // target between its pads and does not run into it on the approach go first; of them, those
-    // the target reaches deep into the pads before the others, and within each those whose pads
-    // meet an outline square enough to the closing axis (GRS order within each rank).
-    const double approach_back_m = diffik::PickPlaceSpec{}.approach_back_m;  // the specs above keep it
+    // The hand-region check on the observed target cloud (found on the candidates' threads):
+    // survivors whose open hand has the target between its pads and does not run into it on the
+    // approach go first; of them, those the target reaches deep into the pads before the others,
+    // and within each those whose pads meet an outline square enough to the closing axis (GRS
+    // order within each rank).
     for (Survivor& v : survivors) {
-      v.candidate.hand_region = CheckHandRegion(v.candidate.X_WH_pick, o.gripper, approach_back_m,
-                                                perception.target_cloud_W_m, o.hand_region);
+      v.candidate.hand_region = hand_checks[v.problem];
       if (!o.ablations.pad_overlap_order) v.candidate.hand_region.deep = false;
     }
     if (o.ablations.hand_region_order)

@@ -80,12 +80,16 @@ PickPlaceResult DiffusionPlanner::Plan(const PickPlaceRequest& request) const {
   const bool decode_at_candidates = heads_pending;
   Eigen::Vector3d p_top = perception.p_target_W_m;
   for (const Eigen::Vector3d& p : perception.target_cloud_W_m) p_top.z() = std::max(p_top.z(), p.z());
-  learning::DetectorVolumes cube;  // the encoder's cube without its outputs (SampleInitialPoses' input)
-  if (request.volumes != nullptr) {
-    cube.side = request.volumes->side, cube.origin_W_m = request.volumes->origin_W_m, cube.voxel_m = request.volumes->voxel_m;
-  } else {
-    cube.side = perception.scene.side, cube.origin_W_m = perception.scene.origin_W_m, cube.voxel_m = perception.scene.voxel_m;
-  }
+  // The cube of the volumes the planner reads (given, or the encoder's = the scene grid's), without
+  // their contents: all SampleInitialPoses reads.
+  const auto cube_of = [](const auto& grid) {
+    learning::DetectorVolumes cube;
+    cube.side = grid.side;
+    cube.origin_W_m = grid.origin_W_m;
+    cube.voxel_m = grid.voxel_m;
+    return cube;
+  };
+  const learning::DetectorVolumes cube = request.volumes ? cube_of(*request.volumes) : cube_of(perception.scene);
   // One bin's initial configurations from the step-K poses (the generator's draws in order).
   const auto initial_configurations = [&](const InitialSeeds& s, int init_threads) {
     InitialConfigurationOptions bin_options = init_options;
